@@ -8,6 +8,7 @@
 
 from __future__ import annotations
 
+import collections
 import glob as globlib
 import hashlib
 import inspect
@@ -181,24 +182,35 @@ class _NameMap(Spec):
         return out
 
 
+MAX_SEEDS = 100_000   # seeds in one experiment: each is at least one run of every cell
+
+
 def _parse_seeds(value: Any, ctx: Ctx) -> list[int]:
-    """``[1, 2, 3]``, ``"1-10"`` (inclusive), ``"1-3,7"`` or a single integer seed."""
+    """``[1, 2, 3]``, ``"1-10"`` (inclusive), ``"1-3,7"`` or a single integer seed.
+
+    At most :data:`MAX_SEEDS` seeds; a range is counted before it is expanded.
+    """
+    seed = Number(integer=True, ge=0)
     if isinstance(value, bool):
         raise ctx.error("expected a list of seeds or a range like '1-10'", value)
     if isinstance(value, int):
-        return [value] if value >= 0 else _bad_seeds(ctx, value)
+        return [seed.check(value, ctx)]
     if isinstance(value, list):
         if not value:
             raise ctx.error("expected at least one seed", value)
-        return [Number(integer=True, ge=0).check(v, ctx.child(i, value)) for i, v in enumerate(value)]
+        if len(value) > MAX_SEEDS:
+            raise ctx.error(f"too many seeds: at most {MAX_SEEDS:,}", value)
+        return [seed.check(v, ctx.child(i, value)) for i, v in enumerate(value)]
     if isinstance(value, str):
         seeds: list[int] = []
         for part in value.replace(" ", "").split(","):
-            m = re.fullmatch(r"(\d+)(?:-(\d+))?", part)
+            m = re.fullmatch(r"(\d{1,19})(?:-(\d{1,19}))?", part)
             if not m or (m.group(2) is not None and int(m.group(2)) < int(m.group(1))):
                 raise ctx.error("expected a list of seeds or a range like '1-10' (inclusive)", value)
-            lo = int(m.group(1))
-            hi = int(m.group(2)) if m.group(2) is not None else lo
+            lo = seed.check(int(m.group(1)), ctx)
+            hi = seed.check(int(m.group(2)), ctx) if m.group(2) is not None else lo
+            if len(seeds) + hi - lo + 1 > MAX_SEEDS:
+                raise ctx.error(f"too many seeds: at most {MAX_SEEDS:,}", value)
             seeds.extend(range(lo, hi + 1))
         return seeds
     return _bad_seeds(ctx, value)
@@ -213,9 +225,10 @@ class _Seeds(AnyValue):
 
     def check(self, value: Any, ctx: Ctx) -> Any:
         seeds = _parse_seeds(value, ctx)
-        dup = sorted({s for s in seeds if seeds.count(s) > 1})
+        counts = collections.Counter(seeds)     # linear: a seed list may be long
+        dup = sorted(s for s, n in counts.items() if n > 1)
         if dup:
-            raise ctx.error(f"duplicate seeds {dup}", value)
+            raise ctx.error(f"duplicate seeds {dup[:20]}" + (" ..." if len(dup) > 20 else ""), value)
         return seeds
 
 
