@@ -21,22 +21,16 @@ import math
 from typing import Any
 
 import arena
+from arena.drives import DRIVES
 from arena.geometry import Pose, wrap_angle
 
-__all__ = ["NavController", "steer_twist", "drive_kind", "HOLONOMIC", "CAR_LIKE"]
-
-HOLONOMIC = frozenset({"mecanum"})
-CAR_LIKE = frozenset({"ackermann"})
+__all__ = ["NavController", "steer_twist", "drive_kind"]
 
 
 def drive_kind(drive: dict[str, Any]) -> str:
-    """``"holonomic"``, ``"car"`` or ``"differential"`` for a drive's validated parameters."""
-    kind = drive.get("type")
-    if kind in HOLONOMIC:
-        return "holonomic"
-    if kind in CAR_LIKE:
-        return "car"
-    return "differential"
+    """``"holonomic"``, ``"car"`` or ``"differential"``: the motion the drive class declares
+    (:attr:`arena.drives.Drive.motion`) for a drive's validated parameters."""
+    return DRIVES.get(drive["type"]).motion
 
 
 def steer_twist(heading: float, speed: float, theta: float, kind: str, k_heading: float = 3.0,

@@ -74,6 +74,17 @@ def test_every_drive_type_is_registered():
     assert {"differential", "mecanum", "ackermann", "ddd", "fws"} <= set(DRIVES.names())
 
 
+@pytest.mark.parametrize("kind", sorted(MODELS))
+def test_declared_motion_matches_the_kinematics(kind):
+    # holonomic: a pure sideways twist is driven at once; car: it cannot turn in place
+    drive = make_drive(kind)
+    assert drive.motion in ("holonomic", "car", "differential")
+    sideways = drive.body_twist(drive.twist_to_wheels(arena.Twist(0.0, 0.0, 1.0)))
+    assert (drive.motion == "holonomic") == (abs(sideways[1] - 1.0) < 1e-9)
+    drive.twist_to_wheels(arena.Twist(0.0, 1.0))
+    assert (drive.motion == "car") == (not drive.twist_feasible)
+
+
 def bad_model(drive: dict[str, Any]) -> str:
     return scenario(drive)
 

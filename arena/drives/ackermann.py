@@ -88,6 +88,7 @@ class AckermannDrive(Drive):
 
     wheel_names = ("drive",)
     command_type = AckermannCommand
+    motion = "car"
     state_columns = ("steer",)
     pure_commands = True     # the targets do not depend on the steering state
 

@@ -89,6 +89,11 @@ class Drive:
     type_name: ClassVar[str] = "drive"
     wheel_names: ClassVar[tuple[str, ...]] = ()
     command_type: ClassVar[type] = tuple
+    #: How the robot moves, for controllers that shape a Twist to the drive: ``"holonomic"``
+    #: (any ``(v, vy, omega)`` at once), ``"car"`` (turns only while moving: a smallest turning
+    #: circle) or ``"differential"`` (``(v, omega)``, turning in place; sideways motion is
+    #: infeasible or waits for wheels to re-align first).
+    motion: ClassVar[str] = "differential"
     #: Re-run the inverse kinematics of the last Twist every step (drives whose wheel speeds
     #: for a twist depend on state that moves, like pod or axle angles being steered).
     retarget_twist: ClassVar[bool] = False

@@ -43,6 +43,7 @@ class MecanumDrive(Drive):
 
     wheel_names = ("fl", "fr", "bl", "br")
     command_type = MecanumWheels
+    motion = "holonomic"
     pure_commands = True
     state_columns = ("slip",)
 
