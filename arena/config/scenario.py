@@ -26,7 +26,7 @@ from typing import Any
 from ..errors import ConfigError
 from .defaults import DEFAULTS
 from .schema import (AnyValue, Bool, Ctx, Either, Field, FilePath, KeywordArgs, ListOf, Mapping, Number, Pose,
-                     Str, Typed, Vec)
+                     Str, Typed, Vec, describe)
 from .yamlio import YDict, YList, load_file, loads
 
 __all__ = ["scenario_schema", "robot_model_schema", "load_scenario", "load_scenario_text",
@@ -163,7 +163,8 @@ class _LazySpec(AnyValue):
 
 # includes ---------------------------------------------------------------------------------------
 
-def _load_ref(container: Any, key: Any, path_text: Any, what: str, ctx_path: str) -> Any:
+def _load_ref(container: Any, key: Any, path_text: Any, what: str, ctx_path: str,
+              chain: tuple[str, ...] = ()) -> Any:
     file = getattr(container, "file", None)
     line = container.line_of(key) if hasattr(container, "line_of") else None
     if not isinstance(path_text, str) or not path_text:
@@ -173,24 +174,39 @@ def _load_ref(container: Any, key: Any, path_text: Any, what: str, ctx_path: str
     if not path.is_absolute():
         base = Path(file).parent if file and not file.startswith("<") else Path.cwd()
         path = base / path
+    if "\0" not in path_text and any(_same_file(path, f) for f in chain):
+        raise ConfigError("include cycle: " + " -> ".join([*chain, str(path)]), file=file, key=ctx_path,
+                          line=line)
     doc = load_file(path, named_by=(file, ctx_path, line))
     if not isinstance(doc, dict):
         raise ConfigError(f"a {what} file must hold a mapping", file=str(path))
     return doc
 
 
-def resolve_includes(doc: Any, *, depth: int = 0) -> Any:
-    """Replace ``world: path`` and ``robots[i].model: path`` with the files' contents."""
+def _same_file(a: Path, b: str) -> bool:
+    try:
+        return a.resolve() == Path(b).resolve()
+    except (OSError, RuntimeError):   # a symlink loop: not a file we have read
+        return False
+
+
+def resolve_includes(doc: Any, *, depth: int = 0, chain: tuple[str, ...] = ()) -> Any:
+    """Replace ``world: path`` and ``robots[i].model: path`` with the files' contents.
+
+    ``chain`` holds the files that included this one (named in an include cycle's error).
+    """
     if not isinstance(doc, dict):
         return doc
+    here = getattr(doc, "file", None)
+    chain = (*chain, here) if here and not here.startswith("<") else chain
     if depth > 8:
-        raise ConfigError("includes nested too deep (a cycle?)", file=getattr(doc, "file", None))
+        raise ConfigError("includes nested deeper than 8 files: " + " -> ".join(chain), file=here)
     world = doc.get("world")
     if isinstance(world, str):
-        inc = _load_ref(doc, "world", world, "world", "world")
+        inc = _load_ref(doc, "world", world, "world", "world", chain)
         # a scenario file names its world under `world:`; a world file is the world itself
         if "world" in inc:
-            inc = resolve_includes(inc, depth=depth + 1)["world"]
+            inc = resolve_includes(inc, depth=depth + 1, chain=chain)["world"]
         doc["world"] = inc
     robots = doc.get("robots")
     if isinstance(robots, list):
@@ -269,7 +285,7 @@ def _finish(doc: Any, file: str | None, overrides: dict[str, Any] | None) -> dic
     if doc is None:
         raise ConfigError("the file is empty", file=file)
     if not isinstance(doc, dict):
-        raise ConfigError("a scenario file must hold a mapping", file=file, found=type(doc).__name__)
+        raise ConfigError("a scenario file must hold a mapping", file=file, found=describe(doc))
     doc = resolve_includes(doc)
     try:
         doc = apply_overrides(doc, overrides)

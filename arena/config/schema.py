@@ -337,10 +337,14 @@ class FilePath(Spec):
     def check(self, value: Any, ctx: Ctx) -> Any:
         if not isinstance(value, str) or not value:
             raise self.fail(ctx, value)
+        if "\0" in value:
+            raise ctx.error("a file path must not contain a null byte")
         path = Path(value)
         if not path.is_absolute():
             path = ctx.base_dir / path
         if self.must_exist and not path.is_file():
+            if path.exists():   # a directory, a device, a FIFO: never opened
+                raise ctx.error(f"not a regular file: {path}")
             raise ctx.error(f"file not found: {path}")
         return path
 
