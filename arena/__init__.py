@@ -1,5 +1,9 @@
 """arena: a 2D robot simulator and arena game engine (McGough, *Robotics*, Release 1.4).
 
+This module is the package's face: it hands on the public API and imports the built-in
+plugins and the game, so that their registrations (drives, sensors, shapes, the ``game:``
+section) are in place before any scenario is read.
+
 >>> import arena
 >>> arena.Twist(0.3).v
 0.3
@@ -7,6 +11,7 @@
 
 from __future__ import annotations
 
+from . import drives, game, sensors, shapes  # noqa: F401  (they register themselves)
 from .controller import Controller, Done, Observation, RobotInfo, Twist, Wheels, load_controller
 from .drives import AckermannCommand, DDDCommand, FWSCommand, MecanumWheels
 from .errors import ArenaError, ConfigError, ControllerError

@@ -12,7 +12,6 @@ never assert them (DESIGN §6).
 
 from __future__ import annotations
 
-import argparse
 import cProfile
 import math
 import pstats
@@ -20,8 +19,12 @@ import time
 from typing import Any, Callable
 
 import numpy as np
+import yaml
 
-__all__ = ["core_scenario", "bench_core", "profile_breakdown", "register_cli", "BENCHMARKS"]
+from .sim import load_text
+from .tables import print_table
+
+__all__ = ["core_scenario", "bench_core", "profile_breakdown", "run_core", "BENCHMARKS"]
 
 _MODEL = {
     "shape": {"type": "circle", "radius": 0.15},
@@ -62,9 +65,6 @@ def core_scenario(n_robots: int, n_obstacles: int = 50, size: float = 20.0, seed
 
 
 def _load(n_robots: int):
-    import yaml
-
-    from .sim import load_text
     return load_text(yaml.safe_dump(core_scenario(n_robots)), file=f"<bench-core-{n_robots}>")
 
 
@@ -124,7 +124,6 @@ def profile_breakdown(n_robots: int, steps: int | None = None) -> dict[str, floa
 
 def run_core(robot_counts: tuple[int, ...] = (1, 10, 100), profile: bool = True, quick: bool = False) -> list[dict]:
     """Print the core benchmark table (and the profile breakdown); returns the rows."""
-    from .cli import print_table
     rows = [bench_core(n, steps=(max(200, 2000 // n) if quick else None)) for n in robot_counts]
     print("core: diff-drive robots + pose sensor + constant controller, 20 m x 20 m, 50 obstacles, dt 0.01")
     print_table(("robots", "steps/s", "real-time x", "robot-steps/s", "pymunk-only steps/s", "vs pymunk"),
@@ -148,21 +147,3 @@ def run_core(robot_counts: tuple[int, ...] = (1, 10, 100), profile: bool = True,
 
 
 BENCHMARKS: dict[str, Callable[..., Any]] = {"core": run_core}
-
-
-def _cmd_bench(args: argparse.Namespace) -> int:
-    counts = tuple(int(v) for v in args.robots.split(",")) if args.robots else (1, 10, 100)
-    BENCHMARKS[args.name](robot_counts=counts, profile=not args.no_profile, quick=args.quick)
-    return 0
-
-
-def register_cli(subparsers: Any) -> None:
-    """Add ``arena bench [NAME]``."""
-    p = subparsers.add_parser("bench", help="run a speed benchmark (default: core)",
-                              description="Run a speed benchmark and print steps/s, real-time factor and "
-                                          "a per-step cost breakdown. Numbers depend on the machine's load.")
-    p.add_argument("name", nargs="?", default="core", choices=sorted(BENCHMARKS), help="benchmark (default: core)")
-    p.add_argument("--robots", help="comma-separated robot counts (default: 1,10,100)")
-    p.add_argument("--no-profile", action="store_true", help="skip the cProfile breakdown")
-    p.add_argument("--quick", action="store_true", help="few steps (a smoke run, numbers are noisy)")
-    p.set_defaults(func=_cmd_bench)

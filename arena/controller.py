@@ -14,6 +14,7 @@ Twist(v=0.3, omega=0.0, vy=0.0)
 
 from __future__ import annotations
 
+import difflib
 import importlib
 import importlib.util
 import inspect
@@ -197,7 +198,6 @@ def _import_target(ref: str, base_dir: Path) -> Any:
         return getattr(module, attr)
     except AttributeError:
         names = [n for n in dir(module) if not n.startswith("_")]
-        import difflib
         hint = difflib.get_close_matches(attr, names, n=1)
         raise ControllerError(f"module {mod_name!r} has no {attr!r}"
                               + (f" (did you mean {hint[0]!r}?)" if hint else "")) from None

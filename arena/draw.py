@@ -49,6 +49,7 @@ from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 
+from .geometry import polygon_rings
 from .sensors.readings import Bump, GPSFix, Range, Scan
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -56,7 +57,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from .sim import Simulation
 
 __all__ = ["PALETTE", "ROBOT_COLORS", "EVENT_STYLES", "Camera", "Canvas", "RecordingCanvas", "Call",
-           "Layers", "Scene", "resolve_color", "robot_color", "hud_lines", "perimeter_point", "wheel_layout"]
+           "Layers", "Scene", "resolve_color", "robot_color", "hud_lines", "wheel_layout"]
 
 RGBA = tuple[int, int, int, int]
 
@@ -305,32 +306,6 @@ def _transform(points: np.ndarray, pose: tuple[float, float, float]) -> np.ndarr
     return np.column_stack((x + c * pts[:, 0] - s * pts[:, 1], y + s * pts[:, 0] + c * pts[:, 1]))
 
 
-def perimeter_point(shape: dict[str, Any], angle: float) -> tuple[float, float]:
-    """Body-frame point where a ray from the centre at ``angle`` leaves the robot's shape.
-
-    >>> perimeter_point({"type": "circle", "radius": 0.2}, math.pi / 2)[1]
-    0.2
-    >>> [round(v, 9) for v in perimeter_point({"type": "polygon",
-    ...     "points": [[-1, -1], [1, -1], [1, 1], [-1, 1]]}, math.pi / 4)]
-    [1.0, 1.0]
-    """
-    dx, dy = math.cos(angle), math.sin(angle)
-    if shape["type"] == "circle":
-        return (shape["radius"] * dx, shape["radius"] * dy)
-    best = 0.0
-    pts = [tuple(p) for p in shape["points"]]
-    for (ax, ay), (bx, by) in zip(pts, pts[1:] + pts[:1]):
-        ex, ey = bx - ax, by - ay
-        den = dx * ey - dy * ex
-        if abs(den) < 1e-15:
-            continue
-        t = (ax * ey - ay * ex) / den          # distance along the ray
-        u = (ax * dy - ay * dx) / den          # position along the edge
-        if t > 0 and -1e-12 <= u <= 1 + 1e-12:
-            best = max(best, t)
-    return (best * dx, best * dy)
-
-
 def _wedge(origin: tuple[float, float], heading: float, half: float, r: float, n: int = 10) -> np.ndarray:
     a = heading + np.linspace(-half, half, n)
     arc = np.column_stack((origin[0] + r * np.cos(a), origin[1] + r * np.sin(a)))
@@ -397,23 +372,10 @@ class Scene:
         if world.bitmap is not None:
             grid = world.bitmap
             canvas.grid(grid.cells, grid.origin, grid.resolution, color="obstacle")
-        for spec, poly in zip(self._static_specs(), world.static_polygons):
-            if spec is not None and spec["type"] == "circle":
-                canvas.circle(tuple(float(v) for v in spec["center"]), float(spec["radius"]),
-                              fill="obstacle", outline="obstacle_edge")
-                continue
-            from .geometry import polygon_rings
-            for ring in polygon_rings(poly):
-                canvas.polygon(np.asarray(ring)[:-1], fill="obstacle", outline="obstacle_edge")
+        for shape in world.static_shapes:
+            shape.draw(canvas, fill="obstacle", outline="obstacle_edge")
         if world.border:
             canvas.polyline(rect, color="border", width=3, closed=True)
-
-    def _static_specs(self) -> list[dict[str, Any] | None]:
-        # world.static_polygons is in the order of the static entries of the world config
-        specs = [s for s in self.sim.cfg.get("world", {}).get("obstacles", []) if not s.get("movable")]
-        if len(specs) != len(self.sim.world.static_polygons):
-            return [None] * len(self.sim.world.static_polygons)
-        return specs
 
     # dynamic ----------------------------------------------------------------------------------
     def draw_dynamic(self, canvas: Canvas) -> None:
@@ -421,14 +383,12 @@ class Scene:
         sim, layers = self.sim, self.layers
         if layers.zones:
             for zone in sim.world.zones:
-                from .geometry import polygon_rings
                 for ring in polygon_rings(zone.geometry):
                     canvas.polygon(np.asarray(ring)[:-1], fill="zone", outline="zone_edge")
                 if layers.labels:
                     c = zone.geometry.centroid
                     canvas.text(c.x, c.y, zone.name, color="zone_edge", size=13)
         if layers.movables:
-            from .geometry import polygon_rings
             for m in sim.world.movables:
                 for ring in polygon_rings(m.polygon()):
                     canvas.polygon(np.asarray(ring)[:-1], fill="movable", outline="movable_edge")
@@ -513,8 +473,7 @@ class Scene:
         key = (robot.name, tuple(bump.angles))
         local = self._perimeter.get(key)
         if local is None:
-            shape = robot.model["shape"]
-            local = np.array([perimeter_point(shape, a) for a in bump.angles]).reshape(-1, 2)
+            local = np.array([robot.outline.perimeter_point(a) for a in bump.angles]).reshape(-1, 2)
             self._perimeter[key] = local
         pts = _transform(local, robot.pose)
         size = max(0.012, 0.16 * robot.radius)
@@ -555,18 +514,14 @@ class Scene:
     def _draw_robot(self, canvas: Canvas, robot: "Robot") -> None:
         pose = robot.pose
         color = robot_color(robot)
-        shape = robot.model["shape"]
         if not robot.running:
             color = _shade(color, 1.5)
         if robot.name == self.selected:
             canvas.circle(pose[:2], robot.radius * 1.35, fill=None, outline="selected", width=2)
-        if shape["type"] == "circle":
-            canvas.circle(pose[:2], robot.radius, fill=color, outline="robot_edge", width=2)
-        else:
-            canvas.polygon(_transform(shape["points"], pose), fill=color, outline="robot_edge", width=2)
+        robot.outline.draw(canvas, pose, fill=color, outline="robot_edge", width=2)
         self._draw_wheels(canvas, robot)   # over the body, as seen from below: the drive is the point
         x, y, th = pose
-        front = perimeter_point(shape, 0.0)[0]
+        front = robot.outline.perimeter_point(0.0)[0]
         canvas.segments(np.array([[x, y, x + front * math.cos(th), y + front * math.sin(th)]]),
                         color="heading", width=3)
         for sensor in robot.sensors:
@@ -611,11 +566,6 @@ def wheel_layout(drive: Any) -> list[WheelPose]:
     physical = getattr(drive, "physical_wheels", None)   # a drive whose model has virtual wheels
     if callable(physical):
         model = (physical(),)
-    elif getattr(drive, "type_name", "") == "ddd":
-        # A free DDD pod is one virtual wheel at its pivot in the kinematic model (§13.5);
-        # on screen the pod keeps both its wheels, at its current angle.
-        from .kinematics import ddd_wheels
-        model = (ddd_wheels(drive.r, drive.L, drive.d, drive.alpha, drive.beta),)
     else:
         hook = getattr(drive, "wheel_model", None)
         model = hook() if callable(hook) else None

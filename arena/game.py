@@ -1,11 +1,11 @@
 """The game layer: zones with triggers, scores, timers, end conditions, teams and penalties.
 
-A scenario's ``game:`` section (schema :data:`GAME_SCHEMA`) is turned into a :class:`Game`
-by :class:`~arena.sim.Simulation`, which calls :meth:`Game.after_step` after every physics
-step. The game tracks which tracked zone each robot centre and each tagged movable object
+A scenario's ``game:`` section (schema :data:`GAME_SCHEMA`, registered with the section) is
+turned into a :class:`Game` by :class:`~arena.sim.Simulation`; the game then follows every
+physics step through the simulation's hooks. The game tracks which tracked zone each robot centre and each tagged movable object
 centre is in, fires triggers on entry, exit and stay, keeps ``sim.scores`` (one entry per
 *competitor*: a team, or a robot without a team) and ``sim.ranking`` (competitors best
-first), records its events in ``sim.events`` and ends the match (``sim.finished``) when an
+first), records its events in ``sim.events`` and ends the match (``sim.stop()``) when an
 end condition is met.
 
 >>> import arena
@@ -30,23 +30,26 @@ end condition is met.
 
 Tournaments (every pair of controllers over seeds, both starting sides) are run by
 :func:`tournament` and summarised by :func:`tournament_table`; from a shell:
-``python -m arena.game tournament worlds/games/sumo.yaml --seeds 1 2``.
+``arena tournament worlds/games/sumo.yaml --seeds 1 2``.
 """
 
 from __future__ import annotations
 
-import argparse
+import difflib
 import itertools
 import math
-import sys
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Sequence
 
 import shapely
 
+from .config.registry import SECTIONS
+from .config.scenario import load_scenario
 from .config.schema import Bool, Ctx, Field, ListOf, Mapping, Number, Str, Typed
 from .errors import ConfigError
+from .sim import load
 from .world import Zone
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -54,7 +57,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from .sim import Simulation
 
 __all__ = ["GAME_SCHEMA", "END_SCHEMAS", "Game", "tournament", "tournament_table", "tournament_matches",
-           "tournament_sides", "match_outcome", "scenario_controllers", "register_cli", "main"]
+           "tournament_sides", "match_outcome", "scenario_controllers"]
 
 COLLISION_KINDS = ("wall", "obstacle", "map", "robot", "movable")
 
@@ -159,8 +162,14 @@ class _Subject:
     stays: bool = False             # some on_stay trigger applies: check every step
 
 
+@SECTIONS.register("game", GAME_SCHEMA)
 class Game:
     """The rules of one match, bound to its :class:`~arena.sim.Simulation`.
+
+    Built by the simulation for a scenario with a ``game:`` section (this class is that
+    section's registered plugin); it observes the run through the simulation's public hooks:
+    :meth:`~arena.sim.Simulation.on_contact` (penalties, who last touched an object) and
+    :meth:`~arena.sim.Simulation.on_step` (zones, timers, end conditions).
 
     Attributes after the match: ``over`` (bool), ``reason`` (text), ``winner`` (competitor
     name, or None for a draw), ``truncated`` (ended by a ``time_limit``), ``out`` (robot
@@ -191,7 +200,7 @@ class Game:
         self.reason = ""
         self.winner: str | None = None
         self.out: dict[str, float] = {}
-        self._event_index = len(sim.events)
+        self._contacts: list[tuple[str, str, str]] = []   # (robot, kind, name) since the last step
         self._dirty = True
 
         self._validate_refs(world)
@@ -222,6 +231,8 @@ class Game:
         self.scores: dict[str, float] = {c: 0.0 for c in self.competitors}
         sim.scores = self.scores
         sim.ranking = self.ranking()
+        sim.on_contact(self._on_contact)
+        sim.on_step(self.after_step)
 
     # load-time checks -----------------------------------------------------------------------
     def _error(self, where: tuple[str, int | None] | str, key: str | None, message: str,
@@ -236,7 +247,6 @@ class Game:
     def _name_check(self, where, key: str, value: str | None, known, what: str) -> None:
         if value is None or value in known:
             return
-        import difflib
         hint = difflib.get_close_matches(value, sorted(known), n=1)
         raise self._error(where, key, f"no {what} named {value!r}"
                           + (f" (did you mean {hint[0]!r}?)" if hint else "")
@@ -327,12 +337,16 @@ class Game:
         x, y = s.body.position
         return {name for name, region in self.regions.items() if region.contains(x, y)}
 
+    def _on_contact(self, sim: "Simulation", robot: "Robot", kind: str, name: str) -> None:
+        if not self.over:
+            self._contacts.append((robot.name, kind, name))
+
     def after_step(self, sim: "Simulation") -> None:
         """Advance the rules by one physics step (called by the simulation)."""
         if self.over:
             return
-        if len(sim.events) > self._event_index:
-            self._read_events(sim)
+        if self._contacts:
+            self._apply_contacts(sim)
         for s in self.subjects:
             if s.out:
                 continue
@@ -350,17 +364,14 @@ class Game:
             sim.ranking = self.ranking()
             self._dirty = False
 
-    def _read_events(self, sim: "Simulation") -> None:
+    def _apply_contacts(self, sim: "Simulation") -> None:
         penalty, kinds = self.penalties["collision"], self.penalties["collision_with"]
-        for event in sim.events[self._event_index:]:
-            if event["type"] != "collision":
-                continue
-            if event["with_kind"] == "movable" and event["with_name"] in self._by_object:
-                self._by_object[event["with_name"]].last_touch = event["robot"]
-            if penalty and event["with_kind"] in kinds:
-                self._score(sim, self.competitor_of[event["robot"]], -penalty, "collision",
-                            robot=event["robot"])
-        self._event_index = len(sim.events)
+        contacts, self._contacts = self._contacts, []
+        for robot, kind, name in contacts:
+            if kind == "movable" and name in self._by_object:
+                self._by_object[name].last_touch = robot
+            if penalty and kind in kinds:
+                self._score(sim, self.competitor_of[robot], -penalty, "collision", robot=robot)
 
     def _update_zones(self, sim: "Simulation", s: _Subject) -> None:
         now = self._zones_of(s)
@@ -432,7 +443,7 @@ class Game:
         if penalty:
             self._score(sim, self.competitor_of[s.name], -penalty, reason, robot=s.name)
         if s.robot is not None and s.robot.running:
-            sim._finish(s.robot, "done", reason)
+            sim.finish(s.robot, "done", reason)
         self._dirty = True
 
     def _run_timers(self, sim: "Simulation") -> None:
@@ -456,7 +467,7 @@ class Game:
                         if s.robot is not None and s.robot.status in ("running", "reached_goal"):
                             if s.robot.running:
                                 s.robot.time_to_goal = sim.t
-                                sim._finish(s.robot, "reached_goal", f"reached zone {end['zone']!r}")
+                                sim.finish(s.robot, "reached_goal", f"reached zone {end['zone']!r}")
                         return self._end(sim, f"{s.name} reached {end['zone']}", self.competitor_of[s.name])
             elif kind == "all_in_zone":
                 objs = [s for s in self.subjects if s.kind == "object" and s.tag == end["tag"]]
@@ -499,10 +510,10 @@ class Game:
         self.over = True
         self.reason = reason
         self.winner = winner
-        sim.finished = True
+        sim.stop()
         for robot in self.robots:
             if robot.running:
-                sim._finish(robot, status, f"match over: {reason}")
+                sim.finish(robot, status, f"match over: {reason}")
         sim.ranking = self.ranking()
         self._dirty = False
         sim.emit("match_end", reason=reason, winner=winner, ranking=list(sim.ranking),
@@ -535,7 +546,6 @@ def _sides(cfg: dict[str, Any]) -> dict[str, list[int]]:
 
 def scenario_controllers(scenario: str | Path) -> dict[str, Any]:
     """The distinct controllers of a scenario's robots, named by class (``{name: spec}``)."""
-    from .config import load_scenario
     cfg = load_scenario(scenario)
     out: dict[str, Any] = {}
     for r in cfg["robots"]:
@@ -587,7 +597,7 @@ def match_outcome(sim: "Simulation", result: Any, names: Sequence[str]) -> dict[
     side), ``a_side``, ``b_side``, ``winner`` (a name or ``"draw"``), ``reason``, ``score_a``,
     ``score_b``, ``sim_time``."""
     sides = list(_sides(sim.cfg))
-    game = sim.game
+    game = sim.sections.get("game")
     winner_side = game.winner if game is not None else None
     winner = names[sides.index(winner_side)] if winner_side in sides[:2] else "draw"
     return {
@@ -599,7 +609,6 @@ def match_outcome(sim: "Simulation", result: Any, names: Sequence[str]) -> dict[
 
 
 def _play(job: tuple) -> dict[str, Any]:
-    from .sim import load
     scenario, seed, names, specs, side_robots, overrides = job
     extra = dict(overrides or {})
     for spec, robots in zip(specs, side_robots):
@@ -629,7 +638,6 @@ def tournament(scenario: str | Path, controllers: dict[str, Any] | None, seeds: 
         ``seed``, ``a_side``, ``b_side``, ``winner`` (a controller name or ``"draw"``),
         ``reason``, ``score_a``, ``score_b``, ``sim_time``.
     """
-    from .config import load_scenario
     side_robots = tournament_sides(load_scenario(scenario, overrides), str(scenario))
     controllers = controllers if controllers is not None else scenario_controllers(scenario)
     if len(controllers) < 2:
@@ -638,7 +646,6 @@ def tournament(scenario: str | Path, controllers: dict[str, Any] | None, seeds: 
     jobs = [(str(scenario), seed, (x, y), (controllers[x], controllers[y]), side_robots, overrides)
             for seed, x, y in tournament_matches(list(controllers), seeds, swap)]
     if processes > 1:
-        from concurrent.futures import ProcessPoolExecutor
         with ProcessPoolExecutor(processes) as pool:
             return list(pool.map(_play, jobs))
     return [_play(job) for job in jobs]
@@ -670,67 +677,3 @@ def tournament_table(rows: Sequence[dict[str, Any]]) -> tuple[tuple[str, ...], l
     table = [(n, str(int(s[0])), str(int(s[1])), str(int(s[2])), str(int(s[3])),
               f"{s[1] / s[0]:.2f}", f"{s[4] / s[0]:.2f}") for n, s in ((n, stats[n]) for n in order)]
     return header, table
-
-
-def _parse_controller(text: str) -> tuple[str, Any]:
-    import yaml
-    name, sep, spec = text.partition("=")
-    if not sep or not name or not spec:
-        raise ConfigError("expected NAME=SPEC (SPEC: 'module:Class' or '{class: ..., params: {...}}')",
-                          key=f"--controller {text}")
-    value = yaml.safe_load(spec)
-    return name, value
-
-
-def _tournament_parser(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
-    parser.add_argument("scenario", help="scenario with a game and two competitors")
-    parser.add_argument("-c", "--controller", action="append", metavar="NAME=SPEC",
-                        help="a contestant: NAME='module:Class' or NAME='{class: ..., params: {...}}' "
-                             "(default: the scenario's own controllers)")
-    parser.add_argument("--seeds", type=int, nargs="+", default=[0])
-    parser.add_argument("--no-swap", action="store_true", help="play each pair on one side order only")
-    parser.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scenario key")
-    parser.add_argument("--processes", type=int, default=1)
-    parser.add_argument("--matches", action="store_true", help="also print every match")
-    parser.set_defaults(func=_cmd_tournament)
-    return parser
-
-
-def _cmd_tournament(args: argparse.Namespace) -> int:
-    from .cli import parse_sets, print_table
-    controllers = dict(_parse_controller(c) for c in args.controller) if args.controller else None
-    rows = tournament(args.scenario, controllers, args.seeds, swap=not args.no_swap,
-                      overrides=parse_sets(args.set), processes=args.processes)
-    if args.matches:
-        print_table(("a", "b", "seed", "a_side", "winner", "score_a", "score_b", "t", "reason"),
-                    [(r["a"], r["b"], str(r["seed"]), r["a_side"], r["winner"], f"{r['score_a']:g}",
-                      f"{r['score_b']:g}", f"{r['sim_time']:.1f}", r["reason"]) for r in rows])
-        print()
-    header, table = tournament_table(rows)
-    print_table(header, table)
-    return 0
-
-
-def register_cli(subparsers: Any) -> None:
-    """Add ``arena tournament`` (used when arena.cli lists this module among its plugins)."""
-    _tournament_parser(subparsers.add_parser(
-        "tournament", help="every pair of controllers over seeds and both sides; a table",
-        description="Play every pair of controllers on a two-sided game scenario over seeds, "
-                    "both starting sides, and print a table."))
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m arena.game tournament SCENARIO [-c NAME=SPEC ...] [--seeds ...]``."""
-    parser = argparse.ArgumentParser(prog="python -m arena.game")
-    sub = parser.add_subparsers(dest="command", required=True)
-    register_cli(sub)
-    args = parser.parse_args(argv)
-    try:
-        return args.func(args)
-    except ConfigError as exc:
-        print(f"arena: error: {exc}", file=sys.stderr)
-        return 2
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())

@@ -37,13 +37,15 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
-from .config import load_scenario
+from .config.scenario import load_scenario
 from .controller import Twist
+from .draw import hud_lines
 from .errors import ConfigError
-from .geometry import wrap_angle
+from .geometry import Pose, wrap_angle
 from .sensors.objects import Objects
 from .sensors.readings import Bump, Encoders, GPSFix, Heading, IMUReading, Range, Scan
 from .sim import Simulation
+from .view import Renderer
 
 __all__ = ["ArenaEnv", "OBSERVERS", "make_vector_env", "ENV_ID"]
 
@@ -120,7 +122,6 @@ OBSERVERS: dict[type, Observer] = {
 
 
 def _observer_for(reading: Any) -> Observer | None:
-    from .geometry import Pose
     if isinstance(reading, Pose) or (isinstance(reading, tuple) and getattr(reading, "_fields", None) == ("x", "y", "theta")):
         return Observer(_pose_space, _pose_value)
     for kind, observer in OBSERVERS.items():
@@ -226,7 +227,7 @@ class ArenaEnv(gymnasium.Env):
         return sim
 
     def _score(self) -> float:
-        game = self.sim.game
+        game = self.sim.sections.get("game")
         who = game.competitor_of[self.robot_name] if game is not None else self.robot_name
         return float(self.sim.scores.get(who, 0.0))
 
@@ -238,9 +239,9 @@ class ArenaEnv(gymnasium.Env):
     def _info(self) -> dict[str, Any]:
         robot = self.sim.robot(self.robot_name)
         info = {"t": self.sim.t, "status": robot.status, "scores": dict(self.sim.scores)}
-        if self.sim.game is not None and self.sim.game.over:
-            info.update(winner=self.sim.game.winner, reason=self.sim.game.reason,
-                        ranking=list(self.sim.ranking))
+        game = self.sim.sections.get("game")
+        if game is not None and game.over:
+            info.update(winner=game.winner, reason=game.reason, ranking=list(self.sim.ranking))
         return info
 
     def command(self, action: Any):
@@ -275,7 +276,7 @@ class ArenaEnv(gymnasium.Env):
         else:
             score = self._score()
             reward, self._last_score = score - self._last_score, score
-        game = sim.game
+        game = sim.sections.get("game")
         timed_out = robot.status == "timeout" or (sim.t >= sim.max_time - 1e-9)
         truncated = bool((game is not None and game.truncated) or (timed_out and not (game and game.over and not game.truncated)))
         terminated = bool(not truncated and ((game is not None and game.over) or not robot.running))
@@ -294,13 +295,7 @@ class ArenaEnv(gymnasium.Env):
 
 def _rgb_renderer(size: tuple[int, int]) -> Callable[[Simulation], np.ndarray]:
     """A function drawing a Simulation, HUD included, into an ``(h, w, 3)`` uint8 array
-    with :class:`arena.view.Renderer` (off-screen; no display needed)."""
-    try:
-        from .draw import hud_lines
-        from .view import Renderer
-    except ImportError as exc:
-        raise RuntimeError("render_mode='rgb_array' needs arena.view (pip install 'arena[view]'): "
-                           f"{exc}") from exc
+    with :class:`arena.view.Renderer` (off-screen; no display needed; pygame: extra ``view``)."""
     state: dict[str, Any] = {}
 
     def render(sim: Simulation) -> np.ndarray:

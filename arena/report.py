@@ -20,22 +20,27 @@ controller's paths overlaid on each world, one panel per world), ``success.png``
 
 from __future__ import annotations
 
+import csv
 import json
 import math
+import sys
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Sequence
+from typing import Any, Sequence
 
 import numpy as np
 
+from .batch import FAILED_STATUSES, read_results
+from .config.scenario import load_scenario
+from .errors import ConfigError
+from .game import tournament_table
 from .geometry import polygon_rings
-
-if TYPE_CHECKING:  # pragma: no cover
-    from .recording import RunResult
-    from .sim import Simulation
-    from .world import World
+from .recording import RunResult
+from .sim import Simulation
+from .tables import print_table
+from .world import World
 
 __all__ = ["plot_run", "draw_world", "EVENT_MARKERS", "summarize", "write_report", "t_quantile_975",
-           "wilson_interval", "mean_ci", "tournament_tables", "register_cli"]
+           "wilson_interval", "mean_ci", "tournament_tables"]
 
 # event type -> (marker, colour, label) drawn by plot_run
 EVENT_MARKERS: dict[str, tuple[str, str, str]] = {
@@ -99,12 +104,11 @@ def plot_run(sim: "Simulation", result: "RunResult", path: str | Path, title: st
         if robot.goal is not None:
             ax.plot(*robot.goal, "*", color=color, ms=12, mec="black", mew=0.6)
         x, y, th = r.final_pose
-        shape = robot.model["shape"]
-        if shape["type"] == "circle":
+        if robot.outline.circle() is not None:
             ax.add_patch(Circle((x, y), robot.radius, fill=False, ec=color, lw=1.5))
         else:
             c, s = np.cos(th), np.sin(th)
-            outline = [(x + c * px - s * py, y + s * px + c * py) for px, py in shape["points"]]
+            outline = [(x + c * px - s * py, y + s * px + c * py) for px, py in robot.outline.points]
             ax.add_patch(MplPolygon(outline, closed=True, fill=False, ec=color, lw=1.5))
         ax.plot([x, x + robot.radius * np.cos(th)], [y, y + robot.radius * np.sin(th)], "-", color=color, lw=1.5)
     seen: set[str] = set()
@@ -193,7 +197,6 @@ def summarize(rows: Sequence[dict], by_group: bool = False) -> list[dict[str, An
     collisions over every completed run; ``failed`` counts runs that raised, were killed
     or crashed.
     """
-    from .batch import FAILED_STATUSES
     groups: dict[tuple, list[dict]] = {}
     for row in rows:
         if by_group:
@@ -264,7 +267,6 @@ def _markdown(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
 
 
 def _print_summary(header, rows, title: str) -> None:
-    import sys
     if sys.stdout.isatty():
         try:
             from rich.console import Console
@@ -279,7 +281,6 @@ def _print_summary(header, rows, title: str) -> None:
                 table.add_row(*row)
             Console().print(table)
             return
-    from .cli import print_table
     print(title)
     print_table(header, rows)
 
@@ -317,9 +318,6 @@ def _figure_grid(n: int, sizes: Sequence[tuple[float, float]]):
 def plot_trajectories(out_dir: Path, rows: Sequence[dict], path: Path, manifest: dict) -> Path | None:
     """One panel per world: the stored trajectories of every controller overlaid."""
     import matplotlib.pyplot as plt
-    import arena
-    from .config import load_scenario
-    from .errors import ConfigError
     worlds = _scenario_paths(out_dir, manifest)
     names = [n for n in dict.fromkeys(r["scenario"] for r in rows) if n in worlds]
     if not names:
@@ -332,7 +330,7 @@ def plot_trajectories(out_dir: Path, rows: Sequence[dict], path: Path, manifest:
             cfg = load_scenario(worlds[n])
             for robot in cfg["robots"]:
                 robot["controller"] = None
-            sims[n] = arena.Simulation(cfg)
+            sims[n] = Simulation(cfg)
         except ConfigError:
             continue
     names = [n for n in names if n in sims]
@@ -485,8 +483,6 @@ def write_report(out_dir: str | Path, *, plots: bool = True, quiet: bool = False
     They go to ``dest`` (default: the batch directory itself), e.g. ``docs/bug_comparison``
     to publish a report without the raw results.
     """
-    from .batch import read_results
-    from .errors import ConfigError
     out = Path(out_dir)
     rows = read_results(out)
     if not rows:
@@ -513,7 +509,6 @@ def write_report(out_dir: str | Path, *, plots: bool = True, quiet: bool = False
         if gtable:
             _print_summary(gheader, gtable, f"{title}: per group of scenarios")
         _print_summary(header, table, f"{title}: {len(rows)} runs")
-    import csv
     dest_dir.mkdir(parents=True, exist_ok=True)
     with open(dest_dir / "summary.csv", "w", newline="", encoding="utf-8") as fh:
         writer = csv.writer(fh)
@@ -564,7 +559,6 @@ def _controllers_md(controllers: dict) -> list[str]:
 
 
 def _failures_md(rows: Sequence[dict]) -> list[str]:
-    from .batch import FAILED_STATUSES
     failures = [r for r in rows if r["status"] in FAILED_STATUSES]
     if not failures:
         return []
@@ -586,8 +580,6 @@ def tournament_tables(rows: Sequence[dict]) -> list[tuple[str, tuple[str, ...], 
     >>> label, table[0][:3], failed
     ('sumo', ('x', '1', '1'), 0)
     """
-    from .batch import FAILED_STATUSES
-    from .game import tournament_table
     groups: dict[tuple, list[dict]] = {}
     for row in rows:
         groups.setdefault((row["scenario"], _params_key(row)), []).append(row)
@@ -604,8 +596,6 @@ def tournament_tables(rows: Sequence[dict]) -> list[tuple[str, tuple[str, ...], 
 def _write_tournament_report(out: Path, rows: list[dict], manifest: dict, title: str, dest_dir: Path, *,
                              plots: bool, quiet: bool) -> Path:
     """report.md and summary.csv of a ``mode: tournament`` batch: a table per scenario, the matches."""
-    import csv
-    from .batch import FAILED_STATUSES
     tables = tournament_tables(rows)
     if not quiet:
         for label, header, table, failed in tables:
@@ -658,20 +648,3 @@ def _seed_text(seeds: Sequence[int]) -> str:
     if seeds and seeds == list(range(seeds[0], seeds[0] + len(seeds))) and len(seeds) > 2:
         return f"{seeds[0]}-{seeds[-1]}"
     return ", ".join(str(s) for s in seeds)
-
-
-def _cmd_report(args) -> int:
-    write_report(args.dir, plots=not args.no_plots, dest=args.to)
-    return 0
-
-
-def register_cli(subparsers) -> None:
-    """Add ``arena report DIR``."""
-    p = subparsers.add_parser("report", help="summary table and plots of a batch directory",
-                              description="Print the summary table of DIR/results.jsonl and write "
-                                          "DIR/report.md, DIR/summary.csv and the plots.")
-    p.add_argument("dir", help="a directory written by `arena batch` or `arena compare`")
-    p.add_argument("--no-plots", action="store_true")
-    p.add_argument("--to", default=None, metavar="DEST",
-                   help="write report.md, summary.csv and the plots to DEST instead of DIR")
-    p.set_defaults(func=_cmd_report)

@@ -18,23 +18,11 @@ from .controller import Controller
 from .drives import DRIVES, Drive
 from .geometry import Pose
 from .sensors import SENSORS, Sensor
+from .shapes import Shape
 from .world import COLLISION_ROBOT, World
 
-__all__ = ["Robot", "shape_radii"]
+__all__ = ["Robot"]
 
-
-def shape_radii(shape: dict[str, Any]) -> tuple[float, float]:
-    """(bounding, inscribed) radius of a validated robot shape about the body origin [m].
-
-    >>> shape_radii({"type": "polygon", "points": [(1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)]})
-    (1.4142135623730951, 1.0)
-    """
-    if shape["type"] == "circle":
-        return (float(shape["radius"]), float(shape["radius"]))
-    from shapely.geometry import Point, Polygon
-    points = [tuple(p) for p in shape["points"]]
-    return (max(math.hypot(x, y) for x, y in points),
-            Polygon(points).exterior.distance(Point(0.0, 0.0)))
 
 # pymunk's cffi functions, called directly on the per-step path: the Body properties cost 2-3x
 # as much (a Vec2d per read, a checked __setattr__ per write) for the very same values.
@@ -62,19 +50,14 @@ class Robot:
         self.world = world
 
         mass = model["mass"]
-        shape_spec = model["shape"]
-        self.radius, self.inner_radius = shape_radii(shape_spec)
-        if shape_spec["type"] == "circle":
-            moment = pymunk.moment_for_circle(mass, 0.0, self.radius)
-        else:
-            moment = pymunk.moment_for_poly(mass, [tuple(p) for p in shape_spec["points"]])
+        outline: Shape = model["shape"]    # in the body frame, convex
+        self.outline = outline
+        self.radius, self.inner_radius = outline.bounding_radius, outline.inscribed_radius
+        moment = outline.moment(mass)
         self.body = pymunk.Body(mass, moment)
         self.body.position = (self.start.x, self.start.y)
         self.body.angle = self.start.theta
-        if shape_spec["type"] == "circle":
-            self.shape: pymunk.Shape = pymunk.Circle(self.body, self.radius)
-        else:
-            self.shape = pymunk.Poly(self.body, [tuple(p) for p in shape_spec["points"]])
+        (self.shape,) = outline.pymunk_shapes(self.body)
         self.shape.friction = model["friction"]
         self.shape.collision_type = COLLISION_ROBOT
         # A robot's own group keeps its ray casts off its own shape (DESIGN §7).

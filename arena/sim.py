@@ -26,12 +26,13 @@ from typing import Any, Callable
 
 import numpy as np
 
-from .config import load_scenario, load_scenario_text
+from .config.registry import SECTIONS
+from .config.scenario import load_scenario, load_scenario_text
 from .config.schema import Ctx
 from .controller import STATUSES, Controller, Done, FunctionController, Observation, RobotInfo, load_controller
 from .errors import ControllerError
 from .recording import RobotResult, RunResult, Trajectory
-from .robot import Robot, shape_radii
+from .robot import Robot
 from .world import COLLISION_ROBOT, World
 
 __all__ = ["Simulation", "load", "load_text"]
@@ -64,6 +65,8 @@ class Simulation:
         self.scores: dict[str, float] = {}
         self.ranking: list[str] = []
         self._callbacks: list[Callable[["Simulation"], None]] = []
+        self._contact_callbacks: list[Callable[["Simulation", Robot, str, str], None]] = []
+        self._finish_callbacks: list[Callable[["Simulation", Robot], None]] = []
         self.finished = False
         self.wall_time = 0.0
         self.teleop: dict[str, Any] = {}   # robot name -> command overriding its controller (live view)
@@ -90,10 +93,12 @@ class Simulation:
                              for r in self.robots}
         self._zones_in: dict[str, frozenset[str]] = {r.name: frozenset(self.world.zones_at(*r.pose[:2]))
                                                      for r in self.robots}
-        self.game = None
-        if cfg.get("game") is not None:
-            from .game import Game
-            self.game = Game(cfg["game"], self)
+        #: what each registered scenario section present in the file built (``"game"``: the
+        #: match's :class:`arena.game.Game`); sections observe the run through the hooks below
+        self.sections: dict[str, Any] = {}
+        for name in SECTIONS.names():
+            if cfg.get(name) is not None:
+                self.sections[name] = SECTIONS.get(name)(cfg[name], self)
         for robot in self.robots:
             for sensor in robot.sensors:
                 sensor.attach(robot, self.dt)
@@ -106,13 +111,13 @@ class Simulation:
                     self._log_reading(robot, sensor)
             self._record(robot)
             if self.goal_reached(robot):
-                self._finish(robot, "reached_goal")
+                self.finish(robot, "reached_goal")
                 robot.time_to_goal = 0.0
 
     # construction helpers -------------------------------------------------------------------
     def _check_placement(self, entry: dict[str, Any], where: Ctx) -> None:
         x, y, _ = entry["pose"]
-        radius = shape_radii(entry["model"]["shape"])[0]
+        radius = entry["model"]["shape"].bounding_radius
         w, h = self.world.size
         if not (0.0 <= x <= w and 0.0 <= y <= h):
             raise where.error(f"robot {entry['name']!r} is outside the world (size {w:g} x {h:g})",
@@ -170,11 +175,41 @@ class Simulation:
         if not isinstance(controller, FunctionController):
             controller.reset(info)
 
-    # public API -------------------------------------------------------------------------------
+    # hooks: how services (the game, video, views) observe a run ----------------------------
     def on_step(self, callback: Callable[["Simulation"], None]) -> Callable[["Simulation"], None]:
-        """Register ``callback(sim)``, called after every physics step; returns it."""
+        """Register ``callback(sim)``, called after every physics step (in the order of
+        registration, once the step's sensors, goals and zones are done); returns it."""
         self._callbacks.append(callback)
         return callback
+
+    def on_contact(self, callback: Callable[["Simulation", Robot, str, str], None]) -> Callable:
+        """Register ``callback(sim, robot, kind, name)``, called during a physics step when a
+        contact of ``robot`` with something begins (``kind``: ``"wall"``, ``"obstacle"``,
+        ``"map"``, ``"robot"`` or ``"movable"``, and its name); returns it."""
+        self._contact_callbacks.append(callback)
+        return callback
+
+    def on_robot_finished(self, callback: Callable[["Simulation", Robot], None]) -> Callable:
+        """Register ``callback(sim, robot)``, called when a robot stops running (its
+        ``status`` and ``reason`` are set); returns it."""
+        self._finish_callbacks.append(callback)
+        return callback
+
+    def finish(self, robot: Robot, status: str, reason: str = "") -> None:
+        """End ``robot``'s run with ``status`` (one of :data:`arena.controller.STATUSES`): it
+        halts, and a ``finished`` event is recorded."""
+        robot.status = status
+        robot.reason = reason
+        robot.halt()
+        self.emit("finished", robot=robot.name, status=status, **({"reason": reason} if reason else {}))
+        for callback in self._finish_callbacks:
+            callback(self, robot)
+
+    def stop(self) -> None:
+        """End the run after this step (a rule ended it, e.g. a match is decided)."""
+        self.finished = True
+
+    # public API -------------------------------------------------------------------------------
 
     def robot(self, name: str) -> Robot:
         return self.robot_by_name[name]
@@ -243,7 +278,7 @@ class Simulation:
                             self._log_reading(robot, sensor)
                 if robot.status == "running" and robot.goal is not None and self.goal_reached(robot):
                     robot.time_to_goal = self.t
-                    self._finish(robot, "reached_goal")
+                    self.finish(robot, "reached_goal")
                 if not steps % trajectories[robot.name].every:
                     self._record(robot)
             if self.world.zones:
@@ -251,14 +286,12 @@ class Simulation:
         finally:
             for robot in robots:
                 robot._pose_cache = None
-        if self.game is not None:
-            self.game.after_step(self)
         for callback in self._callbacks:
             callback(self)
         if self.t >= self.max_time - 1e-9:
             for robot in self.robots:
                 if robot.running:
-                    self._finish(robot, "timeout")
+                    self.finish(robot, "timeout")
             self.finished = True
 
     def run(self, max_time: float | None = None) -> RunResult:
@@ -300,7 +333,7 @@ class Simulation:
         except Exception as exc:  # a user's controller may raise anything: the run goes on
             robot.error = "".join(traceback.format_exception(exc)).strip()
             self.emit("controller_error", robot=robot.name, message=f"{exc.__class__.__name__}: {exc}")
-            self._finish(robot, "error")
+            self.finish(robot, "error")
 
     def _command(self, robot: Robot, command: Any) -> None:
         if command is None:
@@ -315,16 +348,10 @@ class Simulation:
                 reason = command.reason
             if status == "reached_goal":
                 robot.time_to_goal = self.t
-            self._finish(robot, status, reason)
+            self.finish(robot, status, reason)
             return
         robot.drive.command(command)
         robot.last_command = command
-
-    def _finish(self, robot: Robot, status: str, reason: str = "") -> None:
-        robot.status = status
-        robot.reason = reason
-        robot.halt()
-        self.emit("finished", robot=robot.name, status=status, **({"reason": reason} if reason else {}))
 
     def _record(self, robot: Robot) -> None:
         trajectory = self.trajectories[robot.name]
@@ -346,6 +373,8 @@ class Simulation:
             x, y = robot.body.position
             self.emit("collision", robot=robot.name, with_kind=other[0], with_name=other[1],
                       x=round(x, 6), y=round(y, 6))
+        for callback in self._contact_callbacks:
+            callback(self, robot, other[0], other[1])
 
     def _update_zones(self) -> None:
         zones_in = self._zones_in

@@ -6,16 +6,18 @@ view shows; recording only reads the simulation, so results are unchanged.
 
 from __future__ import annotations
 
+import io
 import shutil
 import subprocess
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from PIL import Image
 
-from .draw import PALETTE, hud_lines, resolve_color
-from .view import Renderer, _frame_size
+from .draw import PALETTE, ROBOT_COLORS, _shade, hud_lines, resolve_color
 from .errors import ArenaError, ConfigError
+from .view import Renderer, _frame_size
 
 if TYPE_CHECKING:  # pragma: no cover
     from .sim import Simulation
@@ -34,7 +36,6 @@ class _GifWriter:
     """
 
     def __init__(self, path: Path, fps: float) -> None:
-        from .draw import ROBOT_COLORS, _shade
         self.path = path
         self.duration_cs = max(2, int(round(100.0 / fps)))
         colors = [PALETTE[k][:3] for k in PALETTE]
@@ -83,8 +84,6 @@ class _GifWriter:
         self._prev = idx
 
     def _encode(self, indices: np.ndarray) -> tuple[bytes, int]:
-        import io
-        from PIL import Image
         frame = Image.fromarray(np.ascontiguousarray(indices), "P")
         frame.putpalette(self._flat)
         buf = io.BytesIO()
@@ -130,7 +129,6 @@ class _PngWriter:
         self.n = 0
 
     def write(self, rgb: np.ndarray) -> None:
-        from PIL import Image
         Image.fromarray(rgb, "RGB").save(self.path / f"frame_{self.n:05d}.png")
         self.n += 1
 

@@ -2,8 +2,8 @@
 
 The picture comes from :class:`arena.draw.Scene`; this module only implements its canvas
 with pygame (:class:`PygameCanvas`), renders frames (:class:`Renderer`), runs the window
-(:class:`ViewApp`) and adds the ``arena view`` command; :mod:`arena.video` records videos
-(:class:`~arena.video.VideoRecorder`, re-exported here). pygame is imported lazily, so
+(:class:`ViewApp`); :mod:`arena.video` records videos with the same renderer and
+``arena view`` (:mod:`arena.cli`) opens the window. pygame is imported lazily, so
 ``import arena.view`` works without pygame or a display; off-screen rendering needs no
 display at all (SDL's dummy video driver).
 
@@ -32,18 +32,17 @@ import sys
 import time
 from collections import deque
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Sequence
+from typing import Any, Sequence
 
 import numpy as np
 
+from .controller import Twist
 from .draw import PALETTE, Camera, Canvas, Layers, Scene, hud_lines, resolve_color
 from .errors import ArenaError, ConfigError
-
-if TYPE_CHECKING:  # pragma: no cover
-    from .sim import Simulation
+from .sim import Simulation
 
 __all__ = ["Renderer", "PygameCanvas", "ViewApp", "render_screenshot", "KEY_BINDINGS",
-           "WARPS", "ViewUnavailable", "PygameMissing", "display_problem", "register_cli"]
+           "WARPS", "ViewUnavailable", "PygameMissing", "display_problem"]
 
 # Shown by `h` and in the README.
 KEY_BINDINGS: tuple[tuple[str, str], ...] = (
@@ -271,7 +270,7 @@ class Renderer:
     every frame. ``renderer.camera`` zooms and pans; ``renderer.scene`` picks the layers.
     """
 
-    def __init__(self, sim: "Simulation", size: tuple[int, int] = (800, 800), *,
+    def __init__(self, sim: Simulation, size: tuple[int, int] = (800, 800), *,
                  layers: Layers | None = None, selected: str | None = None, camera: Camera | None = None) -> None:
         self.pg = _pygame()
         self.scene = Scene(sim, layers, selected)
@@ -282,11 +281,11 @@ class Renderer:
         self._static_key: tuple | None = None
 
     @property
-    def sim(self) -> "Simulation":
+    def sim(self) -> Simulation:
         return self.scene.sim
 
     @sim.setter
-    def sim(self, sim: "Simulation") -> None:
+    def sim(self, sim: Simulation) -> None:
         self.scene = Scene(sim, self.scene.layers, self.scene.selected)
         self._static_key = None
 
@@ -376,7 +375,7 @@ def _frame_size(world_size: tuple[float, float], long_side: int) -> tuple[int, i
     return (int(round(size[0] / 2)) * 2, int(round(size[1] / 2)) * 2)
 
 
-def render_screenshot(sim: "Simulation", path: str | Path, at: float = 0.0,
+def render_screenshot(sim: Simulation, path: str | Path, at: float = 0.0,
                       size: tuple[int, int] | None = None, hud: bool = True) -> Path:
     """Run ``sim`` headless to ``at`` simulated seconds (or its end) and save a PNG of it."""
     while sim.running and sim.t < at - 1e-9:
@@ -402,7 +401,7 @@ class ViewApp:
         close_at_end: leave the loop when the run has finished.
     """
 
-    def __init__(self, sim: "Simulation", *, size: tuple[int, int] = (960, 720), speed: float = 1.0,
+    def __init__(self, sim: Simulation, *, size: tuple[int, int] = (960, 720), speed: float = 1.0,
                  follow: str | None = None, screenshot_dir: str | Path = ".", close_at_end: bool = False,
                  max_step_wall: float = 0.05) -> None:
         self.pg = _pygame()
@@ -544,7 +543,6 @@ class ViewApp:
 
     def teleop_twist(self) -> Any:
         """The Twist the held keys ask for, or None when no teleop key is held."""
-        from .controller import Twist
         actions = {self._TELEOP_KEYS.get(k, "back" if k == "s" else "") for k in self.held}
         if not actions - {""}:
             return None
@@ -569,7 +567,6 @@ class ViewApp:
     # actions -------------------------------------------------------------------------------------
     def reset(self) -> None:
         """Reload the scenario with the same seed (camera and selection are kept)."""
-        from .sim import Simulation
         self.held.clear()
         self.sim = Simulation(self.sim.cfg, seed=self.sim.seed)
         selected = self.selected
@@ -654,87 +651,3 @@ class ViewApp:
         if text and time.perf_counter() < until:
             lines.append((text, "hud_text"))
         return lines
-
-
-# command line ----------------------------------------------------------------------------------------
-def _size(text: str) -> tuple[int, int]:
-    import argparse
-    try:
-        w, h = (int(v) for v in text.lower().split("x"))
-        if w < 16 or h < 16:
-            raise ValueError
-        return (w, h)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT in pixels (e.g. 800x800), got {text!r}") from None
-
-
-def _speed(text: str) -> float:
-    import argparse
-    value = math.inf if text.lower() in ("max", "inf") else float(text)
-    if not value > 0:
-        raise argparse.ArgumentTypeError(f"expected a positive time warp or 'max', got {text!r}")
-    return value
-
-
-def _cmd_view(args: Any) -> int:
-    import arena
-    from .cli import parse_sets
-    overrides = parse_sets(args.set)
-    if args.max_time is not None:
-        overrides["max_time"] = args.max_time
-    sim = arena.load(args.scenario, seed=args.seed, overrides=overrides)
-    if args.follow is not None and args.follow not in sim.robot_by_name:
-        raise ConfigError(f"no robot named {args.follow!r} (robots: {', '.join(sim.robot_by_name)})",
-                          key="--follow")
-    try:
-        if args.screenshot:
-            if args.at < 0:
-                raise ConfigError(f"expected --at >= 0, found {args.at}", key="--at")
-            path = render_screenshot(sim, args.screenshot, at=args.at, size=args.size)
-            print(f"screenshot: {path} (t={sim.t:.2f} s)")
-            return 0
-        app = ViewApp(sim, size=args.size or (960, 720), speed=args.speed, follow=args.follow,
-                      close_at_end=args.close_at_end)
-        app.open()
-    except PygameMissing as exc:
-        print(f"arena view: {exc}", file=sys.stderr)
-        return 2
-    except ViewUnavailable as exc:
-        print(f"arena view: {exc}.\n  Render off-screen instead: arena view {args.scenario} --screenshot out.png "
-              f"[--at SECONDS], or arena run {args.scenario} --video out.gif", file=sys.stderr)
-        return 2
-    app.run()
-    for path in app.screenshots:
-        print(f"screenshot: {path}")
-    errors = [r.name for r in app.sim.robots if r.status == "error"]
-    return 1 if errors else 0
-
-
-def register_cli(subparsers: Any) -> None:
-    """Add ``arena view`` to the ``arena`` command line."""
-    keys = "\n".join(f"  {k:<14} {what}" for k, what in KEY_BINDINGS)
-    import argparse
-    p = subparsers.add_parser(
-        "view", help="watch and steer a scenario in a window, or render it off-screen",
-        description="Open a live pygame view of a scenario, or with --screenshot render one frame "
-                    "off-screen (no display needed).",
-        epilog="keys:\n" + keys, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("scenario", help="scenario YAML file")
-    p.add_argument("--seed", type=int, default=None, help="override the scenario's seed")
-    p.add_argument("--speed", type=_speed, default=1.0, help="initial time warp (default 1 = real time; 'max')")
-    p.add_argument("--follow", metavar="ROBOT", help="select and follow this robot")
-    p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a key of the scenario")
-    p.add_argument("--max-time", type=float, default=None, help="simulated seconds [s]")
-    p.add_argument("--size", type=_size, default=None, help="window or picture size WxH [px]")
-    p.add_argument("--screenshot", metavar="PNG", help="render off-screen to this PNG and exit")
-    p.add_argument("--at", type=float, default=0.0, help="with --screenshot: simulated time of the picture [s]")
-    p.add_argument("--close-at-end", action="store_true", help="close the window when the run ends")
-    p.set_defaults(func=_cmd_view)
-
-
-def __getattr__(name: str) -> Any:
-    # VideoRecorder lives in arena.video, which imports this module: resolve it lazily.
-    if name == "VideoRecorder":
-        from .video import VideoRecorder
-        return VideoRecorder
-    raise AttributeError(name)

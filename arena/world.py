@@ -5,10 +5,11 @@ geometry (``obstacle_geometry``, ``free_geometry``) and as an occupancy grid
 (``occupancy()``). Ray casters use ``static_segments`` and ``static_circles``, which
 are computed once per world.
 
->>> w = World.from_config({"size": (4.0, 3.0), "border": True, "border_thickness": 1.0,
-...                        "map": None, "zones": [], "obstacles": [
-...     {"type": "circle", "center": (2.0, 1.5), "radius": 0.5, "movable": False,
-...      "friction": 0.7, "name": None, "tag": None, "mass": 1.0, "floor_friction": 0.5}]})
+>>> from arena.config.scenario import world_schema
+>>> from arena.config.schema import Ctx
+>>> cfg = world_schema().check({"size": [4.0, 3.0], "obstacles": [
+...     {"type": "circle", "center": [2.0, 1.5], "radius": 0.5}]}, Ctx())
+>>> w = World.from_config(cfg)
 >>> w.is_free(0.5, 0.5), w.is_free(2.0, 1.5), w.is_free(5.0, 1.0)
 (True, False, False)
 """
@@ -23,11 +24,13 @@ from typing import Any
 import numpy as np
 import pymunk
 import shapely
+from shapely import affinity
 from shapely.geometry import Polygon, box
 
+from .config.maps import load_bitmap_map
 from .config.schema import Ctx
-from .maps import (OccupancyGrid, grid_boundary_segments, grid_rectangles, load_bitmap_map,
-                   obstacle_polygon)
+from .grid import OccupancyGrid, grid_boundary_segments, grid_rectangles
+from .shapes import Shape
 
 __all__ = ["World", "Movable", "Zone", "COLLISION_ROBOT", "COLLISION_STATIC", "COLLISION_MOVABLE"]
 
@@ -48,8 +51,12 @@ class Movable:
     spec: dict[str, Any]
     local_polygon: Polygon  # in the body frame
 
+    @property
+    def shape(self) -> Shape:
+        """The object's shape where it started (the world frame)."""
+        return self.spec["shape"]
+
     def polygon(self) -> Polygon:
-        from shapely import affinity
         x, y = self.body.position
         return affinity.translate(affinity.rotate(self.local_polygon, self.body.angle, origin=(0, 0),
                                                   use_radians=True), x, y)
@@ -59,50 +66,27 @@ class Movable:
 class Zone:
     """A named region without collision; robots and objects entering it are reported.
 
-    ``contains`` is on the hot path (every robot, every zone, every step): a bounding-box
-    reject first (exact for an unrotated rect); for a circle zone (a polygon inscribed in
-    its circle) an analytic accept inside the inscribed radius and reject outside the
-    circle, so shapely is only asked in the thin band between them.
+    ``contains`` is on the hot path (every robot, every zone, every step): it is the
+    shape's own fast test (:meth:`arena.shapes.Shape.point_test`), which agrees with shapely.
     """
 
     name: str
     tag: str | None
     geometry: Polygon
-    spec: dict[str, Any]
+    shape: Shape | None = None
 
     def __post_init__(self) -> None:
-        shapely.prepare(self.geometry)
         self.bounds = self.geometry.bounds
-        self._is_box = self.spec.get("type") == "rect" and self.spec.get("heading", 0.0) == 0.0
-        self._circle: tuple[float, float, float, float] | None = None
-        if self.spec.get("type") == "circle":
-            (cx, cy), r = self.spec["center"], self.spec["radius"]
-            ring = shapely.get_coordinates(self.geometry.exterior)
-            r_in = float(np.min(np.hypot(*(0.5 * (ring[1:] + ring[:-1]) - (cx, cy)).T)))
-            self._circle = (cx, cy, (r_in - 1e-9) ** 2, (r + 1e-9) ** 2)
+        if self.shape is not None:
+            self.contains = self.shape.point_test(self.geometry)   # type: ignore[method-assign]
+        else:
+            shapely.prepare(self.geometry)
 
     def contains(self, x: float, y: float) -> bool:
         x0, y0, x1, y1 = self.bounds
         if x < x0 or x > x1 or y < y0 or y > y1:
             return False
-        if self._is_box:
-            return x0 < x < x1 and y0 < y < y1
-        if self._circle is not None:
-            cx, cy, r_in2, r_out2 = self._circle
-            d2 = (x - cx) ** 2 + (y - cy) ** 2
-            if d2 < r_in2:
-                return True
-            if d2 > r_out2:
-                return False
         return bool(shapely.contains_xy(self.geometry, x, y))
-
-
-def _convex_pieces(poly: Polygon) -> list[list[tuple[float, float]]]:
-    """Convex pieces of a polygon (itself when convex, else a constrained triangulation)."""
-    if poly.convex_hull.area - poly.area <= 1e-12 * max(1.0, poly.area) and not poly.interiors:
-        return [list(poly.exterior.coords)[:-1]]
-    tris = shapely.constrained_delaunay_triangles(poly)
-    return [list(t.exterior.coords)[:-1] for t in tris.geoms if t.area > 1e-14]
 
 
 class World:
@@ -116,6 +100,7 @@ class World:
         self.space.iterations = 20
         self.bitmap: OccupancyGrid | None = None
         self.static_polygons: list[Polygon] = []   # static obstacles (not the border)
+        self.static_shapes: list[Shape] = []       # their shapes, in the same order
         self.movables: list[Movable] = []
         self.zones: list[Zone] = []
         self.shape_owner: dict[pymunk.Shape, tuple[str, str]] = {}
@@ -140,7 +125,7 @@ class World:
             else:
                 world.add_static(spec, name=spec.get("name") or f"obstacle{i}")
         for spec in cfg["zones"]:
-            world.zones.append(Zone(spec["name"], spec.get("tag"), obstacle_polygon(spec), spec))
+            world.zones.append(Zone(spec["name"], spec.get("tag"), spec["shape"].geometry(), spec["shape"]))
         return world
 
     def _static_shape(self, shape: pymunk.Shape, kind: str, name: str, friction: float = 0.7) -> None:
@@ -161,21 +146,20 @@ class World:
         self._segments.append(np.array([[0, 0, w, 0], [w, 0, w, h], [w, h, 0, h], [0, h, 0, 0]], dtype=float))
 
     def add_static(self, spec: dict[str, Any], name: str) -> None:
-        """Add a static polygon/rect/circle obstacle from its validated spec."""
+        """Add a static obstacle from its validated spec (its ``shape`` and ``friction``)."""
+        shape: Shape = spec["shape"]
         friction = spec.get("friction", 0.7)
-        if spec["type"] == "circle":
-            (cx, cy), r = spec["center"], spec["radius"]
-            self._static_shape(pymunk.Circle(self.space.static_body, r, offset=(cx, cy)), "obstacle", name, friction)
-            self._circles.append((cx, cy, r))
-            self.static_polygons.append(obstacle_polygon(spec, circle_segments=256))
+        self.static_shapes.append(shape)
+        for piece in shape.pymunk_shapes(self.space.static_body):
+            self._static_shape(piece, "obstacle", name, friction)
+        circle = shape.circle()
+        if circle is not None:   # the ray casters intersect it exactly
+            self._circles.append(circle)
+            self.static_polygons.append(shape.geometry(segments=256))
             return
-        poly = obstacle_polygon(spec)
-        for piece in _convex_pieces(poly):
-            self._static_shape(pymunk.Poly(self.space.static_body, piece, radius=0.0), "obstacle", name, friction)
-        ring = np.asarray(poly.exterior.coords)
-        self._segments.append(np.hstack([ring[:-1], ring[1:]]))
+        self._segments.append(shape.ray_segments())
         self._segments_array = None
-        self.static_polygons.append(poly)
+        self.static_polygons.append(shape.geometry())
 
     def add_bitmap(self, grid: OccupancyGrid) -> None:
         """Add a bitmap map: solid boxes for physics, boundary segments for ray casting."""
@@ -193,28 +177,19 @@ class World:
     def add_movable(self, spec: dict[str, Any], name: str) -> Movable:
         """Add a pushable object: a dynamic body held by floor friction (pymunk's tank pattern)."""
         mass = spec["mass"]
-        poly = obstacle_polygon(spec)
-        if spec["type"] == "circle":
-            cx, cy = spec["center"]
-            moment = pymunk.moment_for_circle(mass, 0, spec["radius"])
-        else:
-            cx, cy = poly.centroid.x, poly.centroid.y
-            local = [(x - cx, y - cy) for x, y in list(poly.exterior.coords)[:-1]]
-            moment = pymunk.moment_for_poly(mass, local)
+        shape: Shape = spec["shape"]
+        (cx, cy), local = shape.centred()
+        moment = local.moment(mass)
         body = pymunk.Body(mass, moment)
         body.position = (cx, cy)
-        from shapely import affinity
-        local_poly = affinity.translate(poly, -cx, -cy)
-        if spec["type"] == "circle":
-            shapes: list[pymunk.Shape] = [pymunk.Circle(body, spec["radius"])]
-        else:
-            shapes = [pymunk.Poly(body, piece) for piece in _convex_pieces(local_poly)]
+        local_poly = affinity.translate(shape.geometry(), -cx, -cy)
+        shapes = local.pymunk_shapes(body)
         self.space.add(body)
-        for shape in shapes:
-            shape.friction = spec.get("friction", 0.7)
-            shape.collision_type = COLLISION_MOVABLE
-            self.space.add(shape)
-            self.shape_owner[shape] = ("movable", name)
+        for piece in shapes:
+            piece.friction = spec.get("friction", 0.7)
+            piece.collision_type = COLLISION_MOVABLE
+            self.space.add(piece)
+            self.shape_owner[piece] = ("movable", name)
         mu_force = spec["floor_friction"] * mass * GRAVITY
         radius = math.sqrt(moment / mass) if mass > 0 else 0.0
         for joint in (pymunk.PivotJoint(self.space.static_body, body, (0, 0), (0, 0)),

@@ -103,7 +103,7 @@ robots:
 def _batch(exp, out: Path, label: str = "", **kw) -> tuple[float, list[dict]]:
     t0 = time.perf_counter()
     c0 = os.times()
-    run_batch(exp, out, quiet=True, report=False, **kw)
+    run_batch(exp, out, quiet=True, **kw)
     wall = time.perf_counter() - t0
     c1 = os.times()
     rows = read_results(out)

@@ -23,7 +23,7 @@ for polygon worlds), ``margin`` [m] (0.05), ``lookahead`` [m] (0.35), ``max_time
 (600, then ``Done("gave_up")``), ``goal``, ``pose_sensor``.
 
 >>> import numpy as np
->>> from arena.maps import OccupancyGrid
+>>> from arena.grid import OccupancyGrid
 >>> free = OccupancyGrid(np.zeros((3, 4), dtype=bool), 1.0, (0.0, 0.0))
 >>> dist = wave_fill(free.cells, (0, 3))
 >>> round(float(dist[2, 0]), 3)          # 3 steps: two diagonal, one straight
@@ -41,7 +41,7 @@ import numpy as np
 
 import arena
 from arena.geometry import Pose
-from arena.maps import OccupancyGrid
+from arena.grid import OccupancyGrid
 
 from ._nav import NavController
 

@@ -86,7 +86,7 @@ def _check_against_single_runs(out: Path, exp_path: Path, rows: list[dict]) -> N
 
 def test_grid_rows_equal_single_runs(grid, tmp_path):
     out = tmp_path / "out"
-    outcome = run_batch(load_experiment(grid), out, workers=2, quiet=True, report=False)
+    outcome = run_batch(load_experiment(grid), out, workers=2, quiet=True)
     rows = read_results(out)
     assert outcome.total == outcome.ran == 12 and outcome.failed == 0
     _check_against_single_runs(out, grid, rows)
@@ -106,7 +106,7 @@ def test_command_of_a_cell_repeats_it(grid, tmp_path):
     cells = plan(load_experiment(grid))
     sub = experiment_from_parts([cells[1].scenario_path], ["controllers.goto_pid:GotoPID"], seeds=[2],
                                 max_time=15)
-    run_batch(sub, out, workers=1, quiet=True, report=False)
+    run_batch(sub, out, workers=1, quiet=True)
     row = read_results(out)[0]
     doc = json.loads((out / "runs" / f"{row['id']}.json").read_text())
     argv = doc["command"].split(" ", 2)
@@ -127,8 +127,8 @@ def test_dask_engine_same_rows(grid, tmp_path):
     pytest.importorskip("distributed")
     local, dask = tmp_path / "local", tmp_path / "dask"
     exp = load_experiment(grid)
-    run_batch(exp, local, workers=2, quiet=True, report=False)
-    outcome = run_batch(exp, dask, workers=2, engine="dask", quiet=True, report=False)
+    run_batch(exp, local, workers=2, quiet=True)
+    outcome = run_batch(exp, dask, workers=2, engine="dask", quiet=True)
     assert outcome.ran == 12 and outcome.failed == 0
     rows = read_results(dask)
     assert _strip(rows) == _strip(read_results(local))
@@ -145,11 +145,11 @@ def test_dask_scheduler_with_worker_processes_same_rows(grid, tmp_path):
     distributed = pytest.importorskip("distributed")
     local, dask = tmp_path / "local", tmp_path / "dask"
     exp = load_experiment(grid)
-    run_batch(exp, local, workers=2, quiet=True, report=False)
+    run_batch(exp, local, workers=2, quiet=True)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   host="127.0.0.1", dashboard_address=None) as cluster:
         outcome = run_batch(exp, dask, workers=2, engine="dask", scheduler=cluster.scheduler_address,
-                            quiet=True, report=False)
+                            quiet=True)
     assert outcome.ran == 12 and outcome.failed == 0
     assert _strip(read_results(dask)) == _strip(read_results(local))
 
@@ -191,18 +191,18 @@ time_limit: 2
 def test_resume_skips_recorded_runs_and_repairs_a_torn_line(grid, tmp_path):
     out = tmp_path / "out"
     exp = load_experiment(grid)
-    run_batch(exp, out, workers=2, quiet=True, report=False)
+    run_batch(exp, out, workers=2, quiet=True)
     full = _strip(read_results(out))
     lines = (out / "results.jsonl").read_text().splitlines(keepends=True)
     # as if killed mid-write: 5 whole rows and half of the 6th
     (out / "results.jsonl").write_text("".join(lines[:5]) + lines[5][: len(lines[5]) // 2])
     with pytest.raises(ConfigError, match="--resume"):
-        run_batch(exp, out, workers=2, quiet=True, report=False)
-    outcome = run_batch(exp, out, workers=2, resume=True, quiet=True, report=False)
+        run_batch(exp, out, workers=2, quiet=True)
+    outcome = run_batch(exp, out, workers=2, resume=True, quiet=True)
     assert (outcome.skipped, outcome.ran) == (5, 7)
     assert _strip(read_results(out)) == full
     assert len((out / "results.jsonl").read_text().splitlines()) == 12
-    again = run_batch(exp, out, workers=2, resume=True, quiet=True, report=False)
+    again = run_batch(exp, out, workers=2, resume=True, quiet=True)
     assert again.ran == 0 and again.skipped == 12
 
 
@@ -238,7 +238,7 @@ seeds: 1-8
     ids = [json.loads(x)["id"] for x in jsonl.read_text().splitlines()]
     assert len(ids) == len(set(ids)) == 16
     clean = tmp_path / "clean"
-    run_batch(load_experiment(exp), clean, workers=2, quiet=True, report=False)
+    run_batch(load_experiment(exp), clean, workers=2, quiet=True)
     assert _strip(read_results(out)) == _strip(read_results(clean))
 
 

@@ -18,6 +18,7 @@ import pytest
 
 from arena.batch import load_experiment, plan, read_results, run_batch
 from arena.errors import ConfigError
+from arena.report import write_report
 from arena.game import tournament, tournament_table
 
 HERE = Path(__file__).resolve().parent
@@ -162,7 +163,7 @@ trajectories: none
     assert sorted((r["seed"], r["a"], r["b"]) for r in rows) == sorted(
         (s, a, b) for s in range(1, 5) for a, b in (("slow", "slower"), ("slower", "slow")))
     clean = tmp_path / "clean"
-    run_batch(load_experiment(exp), clean, workers=2, quiet=True, report=False)
+    run_batch(load_experiment(exp), clean, workers=2, quiet=True)
     strip = sorted((r["id"], r["winner"], r["score_a"], r["score_b"], r["status"]) for r in read_results(clean))
     assert sorted((r["id"], r["winner"], r["score_a"], r["score_b"], r["status"]) for r in rows) == strip
     md = (out / "report.md").read_text()
@@ -224,6 +225,7 @@ trajectories: none
 """))
     out = tmp_path / "out"
     outcome = run_batch(exp, out, workers=2, quiet=True)
+    write_report(out, quiet=True)
     rows = {r["controller"]: r for r in outcome.rows}
     assert len(rows) == 6 and outcome.failed == 4
     for name, row in rows.items():

@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 import arena
-from arena.draw import (Camera, Layers, RecordingCanvas, Scene, _wheel_pairs, hud_lines, perimeter_point,
-                        robot_color, wheel_layout)
+from arena.draw import Camera, Layers, RecordingCanvas, Scene, _wheel_pairs, hud_lines, robot_color, wheel_layout
+from arena.shapes import Polygon
 from arena.kinematics import ackermann_wheel_angles
 
 DIFF = ("{shape: {type: circle, radius: 0.2}, "
@@ -207,10 +207,10 @@ def test_wheel_layout_follows_steering_pods_and_axles():
 
 
 def test_perimeter_point_of_a_polygon_robot():
-    rect = {"type": "polygon", "points": [[-0.3, -0.1], [0.3, -0.1], [0.3, 0.1], [-0.3, 0.1]]}
-    assert perimeter_point(rect, 0.0) == pytest.approx((0.3, 0.0))
-    assert perimeter_point(rect, math.pi / 2) == pytest.approx((0.0, 0.1))
-    assert perimeter_point(rect, math.atan2(0.1, 0.3)) == pytest.approx((0.3, 0.1))
+    rect = Polygon(((-0.3, -0.1), (0.3, -0.1), (0.3, 0.1), (-0.3, 0.1)))
+    assert rect.perimeter_point(0.0) == pytest.approx((0.3, 0.0))
+    assert rect.perimeter_point(math.pi / 2) == pytest.approx((0.0, 0.1))
+    assert rect.perimeter_point(math.atan2(0.1, 0.3)) == pytest.approx((0.3, 0.1))
 
 
 def test_camera_round_trip_zoom_and_pan():

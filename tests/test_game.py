@@ -136,7 +136,7 @@ def test_reach_zone_ends_the_match_at_the_known_time():
     assert result.robots["slow"].status == "done"
     assert result.ranking == ["fast", "slow"]
     (end,) = events(result, "match_end")
-    assert end["winner"] == "fast" and sim.game.winner == "fast" and not sim.game.truncated
+    assert end["winner"] == "fast" and sim.sections["game"].winner == "fast" and not sim.sections["game"].truncated
     assert result.robots["slow"].final_pose[0] == pytest.approx(1 + 0.4 * 4.0, abs=0.05)
 
 
@@ -148,7 +148,7 @@ def test_all_in_zone_and_score_threshold():
 """, zones="{name: pad, type: circle, center: [1, 2], radius: 0.5}"))
     result = sim.run()
     assert result.sim_time == pytest.approx(1.5, abs=1e-9)
-    assert sim.game.winner == "r1" and "3 points" in sim.game.reason
+    assert sim.sections["game"].winner == "r1" and "3 points" in sim.sections["game"].reason
 
 
 def test_time_limit_is_a_truncation_and_a_draw_on_equal_scores():
@@ -160,7 +160,7 @@ def test_time_limit_is_a_truncation_and_a_draw_on_equal_scores():
     sim = arena.load_text(scenario("  end: [{type: time_limit, time: 2.5}]", robots=robots))
     result = sim.run()
     assert result.sim_time == pytest.approx(2.5)
-    assert sim.game.truncated and sim.game.winner is None
+    assert sim.sections["game"].truncated and sim.sections["game"].winner is None
     assert {r.status for r in result.robots.values()} == {"timeout"}
 
 
@@ -202,7 +202,7 @@ def test_collision_penalty_and_leaving_the_arena():
     assert out["robot"] == "r2" and out["t"] == pytest.approx(2.0, abs=0.05)
     assert result.robots["r2"].status == "done" and result.robots["r2"].reason == "left the arena"
     assert result.sim_time == pytest.approx(2.0, abs=0.05)
-    assert sim.game.winner == "r1" and result.ranking == ["r1", "r2"]
+    assert sim.sections["game"].winner == "r1" and result.ranking == ["r1", "r2"]
 
 
 def test_events_scores_and_ranking_reach_the_json(tmp_path):
@@ -237,7 +237,7 @@ def test_scripted_pusher_scores_a_puck():
     # the puck's centre is 0.2 m ahead of the robot's: it reaches 2.5 when the robot is at 2.3
     assert enter["t"] == pytest.approx((2.3 - 1.0) / 0.4, abs=0.15)
     assert result.scores == {"r1": 1.0}
-    assert sim.game.over and "every puck" in sim.game.reason
+    assert sim.sections["game"].over and "every puck" in sim.sections["game"].reason
 
 
 def test_scripted_sumo_push_out_ends_the_match():
@@ -261,7 +261,7 @@ def test_scripted_sumo_push_out_ends_the_match():
     result = sim.run()
     (out,) = events(result, "out")
     assert out["robot"] == "idle"
-    assert sim.game.over and not sim.game.truncated and sim.game.winner == "pusher"
+    assert sim.sections["game"].over and not sim.sections["game"].truncated and sim.sections["game"].winner == "pusher"
     assert result.robots["idle"].final_pose[0] > 3.5 - 0.05   # its centre crossed the ring at x = 3.5
     assert result.sim_time < 10
 
@@ -273,14 +273,14 @@ def test_example_games_end_decisively():
     assert race.ranking[0] == "r1" and race.robots["r1"].status == "reached_goal"
     sumo = arena.load("worlds/games/sumo.yaml")
     sumo.run()
-    assert sumo.game.over and "left the arena" in sumo.game.reason and sumo.game.winner is not None
+    assert sumo.sections["game"].over and "left the arena" in sumo.sections["game"].reason and sumo.sections["game"].winner is not None
 
 
 @pytest.mark.slow
 def test_puck_game_pusher_collects_pucks():
     sim = arena.load("worlds/games/pucks.yaml")
     result = sim.run()
-    assert result.scores["red"] >= 4 and sim.game.winner == "red"
+    assert result.scores["red"] >= 4 and sim.sections["game"].winner == "red"
     assert len({e["object"] for e in events(result, "object_enter") if e["zone"] == "home_red"}) >= 4
 
 
@@ -302,7 +302,7 @@ def test_tournament_plays_both_sides_and_tabulates():
 
 
 def test_tournament_cli(capsys):
-    from arena.game import main
+    from arena.cli import main
     code = main(["tournament", "worlds/games/race.yaml", "--seeds", "1", "--no-swap", "--matches",
                  "-c", "planner=controllers.games:Racer",
                  "-c", "route={class: controllers.games:WaypointRacer, params: {waypoints: [[1.25, 5], [3.75, 5], [3.75, 1], [6.25, 1], [7.2, 5]]}}"])
@@ -404,5 +404,5 @@ def test_last_standing_by_elimination_triggers():
 """, robots=robots, zones="{name: pit, type: rect, center: [2.2, 2], size: [0.4, 4]}"))
     result = sim.run()
     assert result.sim_time == pytest.approx(2.0, abs=0.05)
-    assert sim.game.winner == "steady" and result.ranking == ["steady", "quick"]
+    assert sim.sections["game"].winner == "steady" and result.ranking == ["steady", "quick"]
     assert result.robots["quick"].reason == "eliminated by trigger0"

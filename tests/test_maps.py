@@ -9,8 +9,8 @@ from __future__ import annotations
 import numpy as np
 
 from arena.config.schema import Ctx
-from arena.maps import (MAP_SCHEMA, OccupancyGrid, grid_boundary_segments, grid_rectangles,
-                        load_bitmap_map)
+from arena.config.maps import MAP_SCHEMA, load_bitmap_map
+from arena.grid import OccupancyGrid, grid_boundary_segments, grid_rectangles
 
 FREE, BLACK = 254, 0
 

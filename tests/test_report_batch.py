@@ -79,7 +79,7 @@ seeds: [1, 2]
         load_experiment(exp)        # GotoPID has no `v` parameter
     exp.write_text(exp.read_text().replace("controller.params.v", "max_time").replace("[0.2, 0.4]", "[20, 30]"))
     out = tmp_path / "out"
-    run_batch(load_experiment(exp), out, workers=2, quiet=True, report=False)
+    run_batch(load_experiment(exp), out, workers=2, quiet=True)
     md = write_report(out, quiet=True)
     text = md.read_text()
     assert text.startswith("# sweep-demo") and "GotoPID at two speeds" in text

@@ -18,7 +18,7 @@ when it dies, so one bad run never stops the batch.
 
 Modules: :mod:`.experiment` (the file and its grid), :mod:`.worker` (one run; isolated
 child processes), :mod:`.engines` (local, Dask), :mod:`.results` (the results directory),
-:mod:`.progress`, :mod:`.run` (:func:`run_batch`), :mod:`.cli` (``arena batch|compare``).
+:mod:`.progress`, :mod:`.run` (:func:`run_batch`); ``arena batch|compare`` is :mod:`arena.cli.batch`.
 
 >>> from arena.batch import controller_ref
 >>> controller_ref("goto_pid")
@@ -27,7 +27,6 @@ child processes), :mod:`.engines` (local, Dask), :mod:`.results` (the results di
 
 from __future__ import annotations
 
-from .cli import register_cli
 from .experiment import (DEFAULT_METRICS, FAILED_STATUSES, METRICS, Cell, ControllerSpec, Experiment,
                          controller_ref, experiment_from_parts, experiment_schema, load_experiment, plan)
 from .results import read_results
@@ -36,5 +35,4 @@ from .worker import WorkerProcess, run_cell
 
 __all__ = ["Experiment", "ControllerSpec", "Cell", "load_experiment", "experiment_from_parts",
            "experiment_schema", "plan", "run_batch", "BatchOutcome", "run_cell", "WorkerProcess",
-           "controller_ref", "read_results", "FAILED_STATUSES", "METRICS", "DEFAULT_METRICS",
-           "register_cli"]
+           "controller_ref", "read_results", "FAILED_STATUSES", "METRICS", "DEFAULT_METRICS"]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import atexit
+import logging
 import os
 import threading
 import time
@@ -123,8 +124,6 @@ def _local_cluster(workers: int):
     interpreters importing distributed) and a cold child per worker. TCP rather than the
     in-process transport keeps every task and result serialised as on a remote cluster.
     """
-    import logging
-
     import dask
     from distributed import LocalCluster
     with dask.config.set(_QUIET_WORKERS):

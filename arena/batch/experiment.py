@@ -9,8 +9,11 @@
 from __future__ import annotations
 
 import collections
+import difflib
 import glob as globlib
 import hashlib
+import importlib
+import importlib.util
 import inspect
 import itertools
 import json
@@ -25,8 +28,11 @@ from ..config.scenario import load_scenario
 from ..config.schema import (AnyValue, Ctx, Either, Field, FilePath, KeywordArgs, ListOf, Mapping, Number, Spec,
                              Str)
 from ..config.yamlio import load_file
+from ..controller import Controller, load_controller
 from ..errors import ConfigError, ControllerError
+from ..game import tournament_matches, tournament_sides
 from ..recording import _finite
+from ..sim import Simulation
 
 __all__ = ["FAILED_STATUSES", "MODES", "METRICS", "DEFAULT_METRICS", "DEFAULT_TIME_LIMIT", "ControllerSpec", "ScenarioEntry",
            "Experiment", "Cell", "controller_ref", "experiment_schema", "load_experiment",
@@ -132,7 +138,6 @@ class Cell:
 
 
 def _has_module(name: str) -> bool:
-    import importlib.util
     try:
         return importlib.util.find_spec(name) is not None
     except ImportError:
@@ -152,8 +157,6 @@ def controller_ref(name: str) -> str:
     module_name = f"controllers.{name}"
     if not _has_module(module_name):
         return f"{module_name}:{camel}"
-    import importlib
-    from ..controller import Controller
     module = importlib.import_module(module_name)
     wanted = name.replace("_", "").lower()
     for attr, obj in vars(module).items():
@@ -238,7 +241,6 @@ class _Metric(Spec):
     def check(self, value: Any, ctx: Ctx) -> Any:
         known = ("status",) + METRICS
         if not isinstance(value, str) or not (value in known or re.fullmatch(r"events\.\w+", value)):
-            import difflib
             hint = difflib.get_close_matches(str(value), known, n=1)
             raise ctx.error("unknown metric" + (f" (did you mean {hint[0]!r}?)" if hint else "")
                             + f"; known: {', '.join(known)}, events.<type>", value)
@@ -439,7 +441,6 @@ def _build(doc: dict, where: str, default_name: str) -> Experiment:
 
 def _tournament_sides(scfg: dict, path: Path, ctx: Ctx) -> list[list[int]]:
     """The two sides of a tournament scenario (arena.game's rule), or an error at ``ctx``."""
-    from ..game import tournament_sides
     if scfg.get("game") is None:
         raise ctx.error(f"scenario {path} has no game section: a tournament needs a winner")
     try:
@@ -452,7 +453,6 @@ def _preflight(entries: list[ScenarioEntry], controllers: dict[str, ControllerSp
                doc: dict) -> None:
     """Build every scenario with every controller (no step): a controller that cannot drive
     a scenario's robot (a missing sensor, say) fails now, not in the middle of the batch."""
-    from ..sim import Simulation
     for cname, spec in controllers.items():
         where = ctx.child("controllers", doc).child(cname, doc["controllers"])
         for entry in entries:
@@ -498,7 +498,6 @@ def _absolute_ref(ref: str, base: Path) -> str:
 
 
 def _check_controller(spec: ControllerSpec, extra: dict, ctx: Ctx, base: Path) -> None:
-    from ..controller import load_controller
     try:
         load_controller(spec.ref, {**spec.params, **extra}, base_dir=base)
     except ControllerError as exc:
@@ -554,7 +553,6 @@ def _combos(exp: Experiment) -> list[tuple[dict, dict, Any, dict]]:
 
 
 def _plan_tournament(exp: Experiment) -> list[Cell]:
-    from ..game import tournament_matches
     cells = []
     for entry in exp.scenarios:
         assert entry.sides is not None

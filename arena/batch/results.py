@@ -2,10 +2,14 @@
 
 from __future__ import annotations
 
+import csv
+import io
 import json
 import os
 from pathlib import Path
 from typing import Iterable
+
+import numpy as np
 
 from ..recording import _finite
 from .experiment import Cell, Experiment
@@ -81,7 +85,6 @@ def _csv_line(row: dict, columns: list[str]) -> list[str]:
 
 class _Writer:
     def __init__(self, out_dir: Path, columns: list[str], existing: list[dict]) -> None:
-        import csv
         self.dir = out_dir
         self.columns = columns
         (out_dir / "runs").mkdir(parents=True, exist_ok=True)
@@ -100,8 +103,6 @@ class _Writer:
             doc = {"cell": _cell_doc(cell), "command": cell.command(), "result": payload["result"]}
             _atomic_write(self.dir / "runs" / f"{cell.id}.json", (json.dumps(_finite(doc)) + "\n").encode())
         if payload.get("trajectories"):
-            import io
-            import numpy as np
             buf = io.BytesIO()
             np.savez_compressed(buf, **{f"robot_{k}": v for k, v in payload["trajectories"].items()})
             _atomic_write(self.dir / "runs" / f"{cell.id}.npz", buf.getvalue())
@@ -158,7 +159,6 @@ def _finalize(out_dir: Path, cells: list[Cell], columns: list[str]) -> list[dict
         fh.flush()
         os.fsync(fh.fileno())
     os.replace(tmp, out_dir / "results.jsonl")
-    import csv
     with open(out_dir / "results.csv", "w", newline="", encoding="utf-8") as fh:
         writer = csv.writer(fh)
         writer.writerow(columns)

@@ -1,4 +1,4 @@
-"""The batch: run every cell not yet recorded, write rows as they finish, then the report."""
+"""The batch: run every cell not yet recorded and write the rows as they finish."""
 
 from __future__ import annotations
 
@@ -38,7 +38,7 @@ class BatchOutcome:
 
 def run_batch(exp: Experiment, out_dir: str | Path, *, workers: int | None = None, engine: str = "local",
               scheduler: str | None = None, resume: bool = False, force: bool = False,
-              quiet: bool = False, report: bool = True) -> BatchOutcome:
+              quiet: bool = False) -> BatchOutcome:
     """Run every cell of ``exp`` not yet recorded in ``out_dir``; return the final rows.
 
     Raises ConfigError when ``out_dir`` already holds results and neither ``resume`` nor
@@ -116,9 +116,6 @@ def run_batch(exp: Experiment, out_dir: str | Path, *, workers: int | None = Non
     total_failed = sum(1 for r in rows if r["status"] in FAILED_STATUSES)
     if not quiet:
         print(f"{len(todo)} runs in {wall:.1f} s, {total_failed} failed; results: {jsonl}")
-    if report:
-        from ..report import write_report
-        write_report(out, quiet=quiet)
     return BatchOutcome(out, len(cells), len(todo), len(done_ids), total_failed, rows, wall)
 
 

@@ -22,6 +22,8 @@ import time
 import traceback
 from typing import Any
 
+from ..game import match_outcome
+from ..sim import load
 from .experiment import FAILED_STATUSES, Cell, Experiment
 
 __all__ = ["run_cell", "WorkerProcess"]
@@ -59,13 +61,12 @@ def run_cell(task: dict) -> dict:
     the controllers of the two sides) adds its outcome to the row: ``a_side``, ``b_side``,
     ``winner``, ``reason``, ``score_a``, ``score_b`` (:func:`arena.game.match_outcome`).
     """
-    import arena
     start = time.perf_counter()
     path = task["scenario_path"]
     if not os.path.exists(path) and os.path.exists(task.get("scenario_rel_cwd", "")):
         path = task["scenario_rel_cwd"]   # a Dask worker on another machine, in its checkout
     try:
-        sim = arena.load(path, seed=task["seed"], overrides=task["overrides"])
+        sim = load(path, seed=task["seed"], overrides=task["overrides"])
         res = sim.run()
     except BaseException as exc:  # noqa: BLE001 - anything a controller or scenario raises
         if isinstance(exc, KeyboardInterrupt):
@@ -90,7 +91,6 @@ def run_cell(task: dict) -> dict:
     if len(controlled) > 1:
         row["robots"] = per_robot
     if task.get("match"):
-        from ..game import match_outcome
         # a match is as failed as its worst player: a side whose controller raised is no result
         failed = [p["status"] for p in per_robot.values() if p["status"] in FAILED_STATUSES]
         if failed:
@@ -153,7 +153,6 @@ def _child_main() -> None:
             sys.path.insert(0, entry)
     if init.get("cwd"):
         os.chdir(init["cwd"])
-    import arena  # noqa: F401 - import once, before the clock of the first run starts
     _serve(inp, out)
 
 

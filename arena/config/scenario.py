@@ -21,26 +21,19 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
-from typing import Any
+from typing import Any, Sequence
 
 from ..errors import ConfigError
 from .defaults import DEFAULTS
-from .schema import (AnyValue, Bool, Ctx, Either, Field, FilePath, KeywordArgs, ListOf, Mapping, Number, Pose,
-                     Str, Typed, Vec, describe)
+from .maps import MAP_SCHEMA
+from .registry import DRIVES, SECTIONS, SENSORS, SHAPES
+from .schema import (Bool, Ctx, Either, Field, FilePath, KeywordArgs, ListOf, Mapping, Number, Pose, Str, Typed,
+                     Vec, describe)
 from .yamlio import YDict, YList, load_file, loads
 
-__all__ = ["scenario_schema", "robot_model_schema", "load_scenario", "load_scenario_text",
-           "resolve_includes", "apply_overrides", "parse_override"]
-
-
-def _drive_schemas():
-    from ..drives import DRIVES
-    return DRIVES.schemas()
-
-
-def _sensor_schemas():
-    from ..sensors import SENSORS
-    return SENSORS.schemas()
+__all__ = ["scenario_schema", "robot_model_schema", "world_schema", "load_scenario", "load_scenario_text",
+           "resolve_includes", "apply_overrides", "parse_override", "parse_overrides", "ShapeOf",
+           "PLACEMENT_KEYS"]
 
 
 def _check_model(out: dict, ctx: Ctx) -> None:
@@ -57,34 +50,71 @@ def _check_model(out: dict, ctx: Ctx) -> None:
         seen[sensor["name"]] = i
 
 
-def _check_shape_polygon(out: dict, ctx: Ctx) -> None:
-    from shapely.geometry import Polygon
-    poly = Polygon(out["points"])
-    if not poly.is_valid or poly.area <= 0:
-        raise ctx.error("robot polygon must be simple with positive area")
-    if not poly.convex_hull.equals(poly):
-        raise ctx.error("robot polygon must be convex")
+# shapes ---------------------------------------------------------------------------------------
+
+#: the keys that place a shape in the world; a robot's shape sits on its body origin
+PLACEMENT_KEYS = ("center", "heading_deg")
 
 
-ROBOT_SHAPES = {
-    "circle": Mapping({"radius": Field(Number(gt=0), doc="[m]")}),
-    "polygon": Mapping({"points": Field(ListOf(Vec(2), min_len=3), doc="convex, body frame [m]")},
-                       check_extra=_check_shape_polygon),
+def _shape_schemas(extra: dict[str, Field], body: bool = False) -> dict[str, Mapping]:
+    """Each registered shape's schema plus ``extra`` keys (an obstacle's or a zone's); in a
+    robot's ``body`` frame without the placement keys."""
+    out = {}
+    for name, schema in SHAPES.schemas().items():
+        fields = {k: f for k, f in schema.fields.items() if not (body and k in PLACEMENT_KEYS)}
+        out[name] = Mapping({**fields, **extra}, name=schema.name, check_extra=schema.check_extra)
+    return out
+
+
+class ShapeOf(Typed):
+    """A mapping with a shape ``type`` and its keys (and ``extra`` ones), validated against
+    the registered shapes; the result carries the :class:`~arena.shapes.Shape` under
+    ``shape`` (or is that shape, for ``bare`` robot shapes, which must be convex)."""
+
+    def __init__(self, extra: dict[str, Field], what: str, body: bool = False) -> None:
+        super().__init__(lambda: _shape_schemas(extra, body), what)
+        self.body = body
+
+    def check(self, value: Any, ctx: Ctx) -> Any:
+        out = super().check(value, ctx)
+        shape = SHAPES.get(out["type"]).from_config(out)
+        if self.body:
+            if not shape.convex:
+                raise ctx.error(f"a robot's {out['type']} must be convex")
+            return shape
+        out["shape"] = shape
+        return out
+
+
+OBSTACLE_FIELDS = {
+    "name": Field(Str(), None, "name reported in events"),
+    "tag": Field(Str(), None, "tag used by game rules"),
+    "friction": Field(Number(ge=0), DEFAULTS["obstacle_friction"], "contact friction"),
+    "movable": Field(Bool(), False, "a dynamic body robots can push"),
+    "mass": Field(Number(gt=0), DEFAULTS["movable_mass"], "[kg], movable only"),
+    "floor_friction": Field(Number(ge=0), DEFAULTS["movable_floor_friction"],
+                            "Coulomb coefficient against the floor, movable only"),
+}
+ZONE_FIELDS = {
+    "name": Field(Str(), doc="zone name used in events and game rules"),
+    "tag": Field(Str(), None, "tag used by game rules"),
 }
 
+
+# schemas --------------------------------------------------------------------------------------
 
 def robot_model_schema() -> Mapping:
     return Mapping({
         "name": Field(Str(), None),
         "description": Field(Str(), None),
-        "shape": Field(Typed(lambda: ROBOT_SHAPES, "robot shape")),
+        "shape": Field(ShapeOf({}, "robot shape", body=True)),
         "mass": Field(Number(gt=0), DEFAULTS["robot_mass"], "[kg]"),
         "friction": Field(Number(ge=0), DEFAULTS["robot_friction"]),
         "max_accel": Field(Number(gt=0), DEFAULTS["max_accel"],
                            "[m/s^2] bound of the control-body force (mass x max_accel)"),
         "max_angular_accel": Field(Number(gt=0), DEFAULTS["max_angular_accel"], "[rad/s^2]"),
-        "drive": Field(Typed(_drive_schemas, "drive type")),
-        "sensors": Field(ListOf(Typed(_sensor_schemas, "sensor type")), []),
+        "drive": Field(Typed(DRIVES.schemas, "drive type")),
+        "sensors": Field(ListOf(Typed(SENSORS.schemas, "sensor type")), []),
         "color": Field(Str(), None),
     }, name="robot model", check_extra=_check_model)
 
@@ -97,7 +127,6 @@ _controller_schema = Either((
 
 
 def world_schema() -> Mapping:
-    from ..maps import MAP_SCHEMA, OBSTACLE_SCHEMAS, ZONE_SCHEMAS
     return Mapping({
         "name": Field(Str(), None),
         "description": Field(Str(), None),
@@ -105,8 +134,8 @@ def world_schema() -> Mapping:
         "border": Field(Bool(), DEFAULTS["border"]),
         "border_thickness": Field(Number(gt=0), DEFAULTS["border_thickness"]),
         "map": Field(Either((FilePath(), MAP_SCHEMA), "a path to a ROS map YAML or an inline map"), None),
-        "obstacles": Field(ListOf(Typed(lambda: OBSTACLE_SCHEMAS, "obstacle type")), []),
-        "zones": Field(ListOf(Typed(lambda: ZONE_SCHEMAS, "zone type")), []),
+        "obstacles": Field(ListOf(ShapeOf(OBSTACLE_FIELDS, "obstacle type")), []),
+        "zones": Field(ListOf(ShapeOf(ZONE_FIELDS, "zone type")), []),
     }, name="world")
 
 
@@ -122,15 +151,9 @@ def _robot_entry_schema() -> Mapping:
     }, name="robot")
 
 
-def _game_spec():
-    try:
-        from ..game import GAME_SCHEMA  # the game layer validates its own section
-    except ImportError:
-        return AnyValue()
-    return GAME_SCHEMA
-
-
 def scenario_schema() -> Mapping:
+    """The scenario schema, composed from what is registered: drives, sensors, shapes and the
+    sections services add (``game``: :data:`arena.config.registry.SECTIONS`)."""
     return Mapping({
         "name": Field(Str(), None),
         "description": Field(Str(), None),
@@ -145,20 +168,8 @@ def scenario_schema() -> Mapping:
             "max_points": Field(Number(integer=True, ge=16), DEFAULTS["record_max_points"]),
             "sensors": Field(Bool(), False, "record every sensor reading"),
         }), {"rate": DEFAULTS["record_rate"], "max_points": DEFAULTS["record_max_points"], "sensors": False}),
-        "game": Field(_LazySpec(_game_spec), None),
+        **{name: Field(schema, None) for name, schema in SECTIONS.schemas().items()},
     }, name="scenario")
-
-
-class _LazySpec(AnyValue):
-    def __init__(self, factory):
-        self.factory = factory
-
-    @property
-    def expected(self) -> str:  # type: ignore[override]
-        return self.factory().expected
-
-    def check(self, value: Any, ctx: Ctx) -> Any:
-        return self.factory().check(value, ctx)
 
 
 # includes ---------------------------------------------------------------------------------------
@@ -231,6 +242,19 @@ def parse_override(text: str) -> tuple[str, Any]:
     if not key:
         raise ConfigError("expected key.path=value", key=f"--set {text}")
     return key, loads(value, file=f"<--set {key}>") if value.strip() else None
+
+
+def parse_overrides(items: Sequence[str] | None) -> dict[str, Any]:
+    """``["a.b=1", ...]`` (the command line's ``--set`` options) as an overrides dict.
+
+    >>> parse_overrides(["max_time=5", "robots[0].goal=[1, 2]"])
+    {'max_time': 5, 'robots[0].goal': [1, 2]}
+    """
+    out: dict[str, Any] = {}
+    for item in items or []:
+        key, value = parse_override(item)
+        out[key] = value
+    return out
 
 
 def _tokens(key: str) -> list[str]:

@@ -17,7 +17,7 @@ from ..config.schema import Ctx, Field, Mapping, Number
 from ..controller import Twist
 from ..errors import ControllerError
 from ..kinematics import ackermann_min_turn_radius, ackermann_wheel_angles, ackermann_wheels, rolling_speeds
-from . import DRIVES
+from ..config.registry import DRIVES
 from .base import Drive, LastResult, common_fields
 
 __all__ = ["AckermannDrive", "AckermannCommand", "feasible_ackermann_twist"]

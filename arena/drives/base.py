@@ -21,6 +21,7 @@ import numpy as np
 from ..config.schema import Field, Number
 from ..controller import Twist
 from ..errors import ControllerError
+from ..kinematics import general_fk
 
 __all__ = ["Drive", "LastResult", "common_fields", "same_state"]
 
@@ -189,7 +190,6 @@ class Drive:
         model = self.wheel_model()
         if model is None:
             return 0.0
-        from ..kinematics import general_fk
         return general_fk(*model)[1]
 
     # shared mechanism ---------------------------------------------------------------------------

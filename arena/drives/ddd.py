@@ -20,7 +20,7 @@ from ..controller import Twist
 from ..errors import ControllerError
 from ..geometry import wrap_angle
 from ..kinematics import ddd_fk, ddd_slip, ddd_wheels
-from . import DRIVES
+from ..config.registry import DRIVES
 from .base import Drive, LastResult, common_fields
 from .pivots import BRAKE_STATES, LeastSquares, parse_brake, wrap_half
 
@@ -154,6 +154,11 @@ class DDDDrive(Drive):
         w = list(self._speeds)
         driven = (w[0:2] if fl else [(w[0] + w[1]) / 2]) + (w[2:4] if rl else [(w[2] + w[3]) / 2])
         return ddd_wheels(self.r, self.L, self.d, self.alpha, self.beta, fl, rl), driven
+
+    def physical_wheels(self) -> list:
+        """Both wheels of each pod at the current pod angles, for pictures: a free pod is one
+        virtual wheel at its pivot in the kinematic model (§13.5), but keeps its two wheels."""
+        return ddd_wheels(self.r, self.L, self.d, self.alpha, self.beta)
 
     def slip(self) -> float:
         return self._slip

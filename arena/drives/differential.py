@@ -7,7 +7,7 @@ import numpy as np
 from ..config.schema import Field, Mapping, Number
 from ..controller import Twist, Wheels
 from ..kinematics import diff_fk, diff_ik
-from . import DRIVES
+from ..config.registry import DRIVES
 from .base import Drive, common_fields
 
 __all__ = ["DifferentialDrive"]

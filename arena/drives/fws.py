@@ -20,7 +20,7 @@ from ..config.schema import Field, Mapping, Number, Str
 from ..controller import Twist
 from ..errors import ControllerError
 from ..kinematics import Wheel, fws_spin_angles, point_velocity, rolling_row
-from . import DRIVES
+from ..config.registry import DRIVES
 from .base import Drive, LastResult, common_fields
 from .pivots import BRAKE_STATES, LeastSquares, parse_brake, wrap_half
 

@@ -14,7 +14,7 @@ import numpy as np
 from ..config.schema import Field, Mapping, Number
 from ..controller import Twist
 from ..kinematics import mecanum_fk, mecanum_ik, mecanum_wheels
-from . import DRIVES
+from ..config.registry import DRIVES
 from .base import Drive, common_fields
 
 __all__ = ["MecanumDrive", "MecanumWheels"]

@@ -7,9 +7,7 @@ batched ray caster, :mod:`arena.sensors.raycast`), ``bump_ring``, ``encoders``, 
 
 from __future__ import annotations
 
-from ..registry import Registry
-
-SENSORS = Registry("sensor")
+from ..config.registry import SENSORS
 
 from .base import Sensor  # noqa: E402
 from .pose import PoseSensor  # noqa: E402

@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 
-from ..config.schema import Field, Number, Pose as PoseSpec
+from ..config.schema import Field, Number, Pose as PoseSpec, Str
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..robot import Robot
@@ -25,7 +25,6 @@ __all__ = ["Sensor", "common_fields"]
 
 def common_fields(default_rate: float | None) -> dict[str, Field]:
     """YAML keys every sensor accepts: ``name``, ``rate`` [Hz] and ``mount``."""
-    from ..config.schema import Str
     return {
         "name": Field(Str(), None, "defaults to the type, numbered when repeated"),
         "rate": Field(Number(gt=0), default_rate, "[Hz]; default " + ("every step" if default_rate is None else f"{default_rate:g} Hz")),

@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from ..config.schema import Ctx, Field, Mapping, Number
-from . import SENSORS
+from ..config.registry import SENSORS
 from .base import Sensor, common_fields
 from .range import ring_angles
 from .readings import Bump

@@ -6,7 +6,7 @@ import math
 from typing import Any
 
 from ..config.schema import Field, Mapping, Number
-from . import SENSORS
+from ..config.registry import SENSORS
 from .base import Sensor, common_fields
 from .readings import Heading
 

@@ -14,7 +14,7 @@ import numpy as np
 
 from ..config.schema import Field, Mapping, Number
 from ..config.defaults import DEFAULTS
-from . import SENSORS
+from ..config.registry import SENSORS
 from .base import Sensor, common_fields
 from .readings import GPSFix
 

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from ..config.schema import Field, Mapping, Number
-from . import SENSORS
+from ..config.registry import SENSORS
 from .base import Sensor, common_fields
 from .readings import IMUReading
 

@@ -16,7 +16,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..config.schema import Bool, Field, ListOf, Mapping, Str
-from . import SENSORS
+from ..config.registry import SENSORS
 from .base import Sensor, common_fields
 
 __all__ = ["ObjectsSensor", "Objects"]

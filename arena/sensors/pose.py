@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from ..config.schema import Mapping
 from ..geometry import Pose
-from . import SENSORS
+from ..config.registry import SENSORS
 from .base import Sensor, common_fields
 
 __all__ = ["PoseSensor"]

@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from ..config.schema import Ctx, Field, Mapping, Number, Str, Vec
-from . import SENSORS
+from ..config.registry import SENSORS
 from .base import Sensor, common_fields
 from .noise import apply_range_noise, noise_field
 from .raycast import raycaster

@@ -1,0 +1,35 @@
+"""``arena COMMAND ...``: the parser of every registered command, and one error handler."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Sequence
+
+from ..errors import ArenaError, ConfigError
+from . import batch, bench, report, run, view  # noqa: F401  (they register their commands)
+from .registry import add_commands
+
+__all__ = ["main", "build_parser"]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="arena", description="2D robot simulator and arena game engine.")
+    add_commands(parser)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run ``arena`` with ``argv``; bad input is exit code 2, a failed run 1 (see :mod:`arena.cli`)."""
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.command.run(args) or 0)
+    except ConfigError as exc:
+        print(f"arena: error: {exc}", file=sys.stderr)
+        return 2
+    except ArenaError as exc:
+        print(f"arena: error: {exc}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("arena: interrupted", file=sys.stderr)
+        return 130

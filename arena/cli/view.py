@@ -1,0 +1,82 @@
+"""``arena view``: watch and steer a scenario in a window, or render a frame off-screen."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+
+from ..errors import ConfigError
+from ..sim import load
+from ..view import KEY_BINDINGS, PygameMissing, ViewApp, ViewUnavailable, render_screenshot
+from .registry import COMMANDS, Command
+from .run import scenario_overrides
+
+__all__ = ["View"]
+
+
+def _size(text: str) -> tuple[int, int]:
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+        if w < 16 or h < 16:
+            raise ValueError
+        return (w, h)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT in pixels (e.g. 800x800), got {text!r}") from None
+
+
+def _speed(text: str) -> float:
+    value = math.inf if text.lower() in ("max", "inf") else float(text)
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"expected a positive time warp or 'max', got {text!r}")
+    return value
+
+
+@COMMANDS.register("view")
+class View(Command):
+    help = "watch and steer a scenario in a window, or render it off-screen"
+    description = ("Open a live pygame view of a scenario, or with --screenshot render one frame "
+                   "off-screen (no display needed).")
+    epilog = "keys:\n" + "\n".join(f"  {k:<14} {what}" for k, what in KEY_BINDINGS)
+
+    def arguments(self, p: argparse.ArgumentParser) -> None:
+        p.add_argument("scenario", help="scenario YAML file")
+        p.add_argument("--seed", type=int, default=None, help="override the scenario's seed")
+        p.add_argument("--speed", type=_speed, default=1.0,
+                       help="initial time warp (default 1 = real time; 'max')")
+        p.add_argument("--follow", metavar="ROBOT", help="select and follow this robot")
+        p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a key of the scenario")
+        p.add_argument("--max-time", type=float, default=None, help="simulated seconds [s]")
+        p.add_argument("--size", type=_size, default=None, help="window or picture size WxH [px]")
+        p.add_argument("--screenshot", metavar="PNG", help="render off-screen to this PNG and exit")
+        p.add_argument("--at", type=float, default=0.0,
+                       help="with --screenshot: simulated time of the picture [s]")
+        p.add_argument("--close-at-end", action="store_true", help="close the window when the run ends")
+
+    def run(self, args: argparse.Namespace) -> int:
+        sim = load(args.scenario, seed=args.seed, overrides=scenario_overrides(args))
+        if args.follow is not None and args.follow not in sim.robot_by_name:
+            raise ConfigError(f"no robot named {args.follow!r} (robots: {', '.join(sim.robot_by_name)})",
+                              key="--follow")
+        try:
+            if args.screenshot:
+                if args.at < 0:
+                    raise ConfigError(f"expected --at >= 0, found {args.at}", key="--at")
+                path = render_screenshot(sim, args.screenshot, at=args.at, size=args.size)
+                print(f"screenshot: {path} (t={sim.t:.2f} s)")
+                return 0
+            app = ViewApp(sim, size=args.size or (960, 720), speed=args.speed, follow=args.follow,
+                          close_at_end=args.close_at_end)
+            app.open()
+        except PygameMissing as exc:
+            print(f"arena view: {exc}", file=sys.stderr)
+            return 2
+        except ViewUnavailable as exc:
+            print(f"arena view: {exc}.\n  Render off-screen instead: arena view {args.scenario} --screenshot "
+                  f"out.png [--at SECONDS], or arena run {args.scenario} --video out.gif", file=sys.stderr)
+            return 2
+        app.run()
+        for path in app.screenshots:
+            print(f"screenshot: {path}")
+        errors = [r.name for r in app.sim.robots if r.status == "error"]
+        return 1 if errors else 0
