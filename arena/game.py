@@ -43,12 +43,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Sequence
 
-import shapely
-
 from .config.registry import SECTIONS
 from .config.scenario import load_scenario
 from .config.schema import Bool, Ctx, Field, ListOf, Mapping, Number, Str, Typed
 from .errors import ConfigError
+from .shapes import Rect
 from .sim import load
 from .world import Zone
 
@@ -212,7 +211,8 @@ class Game:
                                                               f"zone {cfg['arena']!r}", cfg["arena"])
         if self.arena is None and not world.border:
             w, h = world.size
-            self.arena = Zone("arena", None, shapely.box(0.0, 0.0, w, h), {"type": "rect", "heading": 0.0})
+            bounds = Rect((w / 2, h / 2), (w, h))
+            self.arena = Zone("arena", None, bounds.geometry(), bounds)
         tracked = {t[k] for t in cfg["triggers"] for k in ("on_enter", "on_exit", "on_stay") if t[k]}
         tracked |= {e["zone"] for e in cfg["end"] if "zone" in e}
         self.regions = {name: self.zones[name] for name in sorted(tracked)}

@@ -28,6 +28,7 @@ from shapely import affinity
 from shapely.geometry import Polygon, box
 
 from .config.maps import load_bitmap_map
+from .config.registry import SHAPES
 from .config.schema import Ctx
 from .grid import OccupancyGrid, grid_boundary_segments, grid_rectangles
 from .shapes import Shape
@@ -54,7 +55,7 @@ class Movable:
     @property
     def shape(self) -> Shape:
         """The object's shape where it started (the world frame)."""
-        return self.spec["shape"]
+        return shape_of(self.spec)
 
     def polygon(self) -> Polygon:
         x, y = self.body.position
@@ -87,6 +88,13 @@ class Zone:
         if x < x0 or x > x1 or y < y0 or y > y1:
             return False
         return bool(shapely.contains_xy(self.geometry, x, y))
+
+
+def shape_of(spec: dict[str, Any]) -> Shape:
+    """The shape of an obstacle or zone spec: its validated ``shape``, or one built from its
+    ``type`` and keys (a spec written by hand)."""
+    shape = spec.get("shape")
+    return shape if shape is not None else SHAPES.get(spec["type"]).from_config(spec)
 
 
 class World:
@@ -125,7 +133,8 @@ class World:
             else:
                 world.add_static(spec, name=spec.get("name") or f"obstacle{i}")
         for spec in cfg["zones"]:
-            world.zones.append(Zone(spec["name"], spec.get("tag"), spec["shape"].geometry(), spec["shape"]))
+            shape = shape_of(spec)
+            world.zones.append(Zone(spec["name"], spec.get("tag"), shape.geometry(), shape))
         return world
 
     def _static_shape(self, shape: pymunk.Shape, kind: str, name: str, friction: float = 0.7) -> None:
@@ -147,7 +156,7 @@ class World:
 
     def add_static(self, spec: dict[str, Any], name: str) -> None:
         """Add a static obstacle from its validated spec (its ``shape`` and ``friction``)."""
-        shape: Shape = spec["shape"]
+        shape = shape_of(spec)
         friction = spec.get("friction", 0.7)
         self.static_shapes.append(shape)
         for piece in shape.pymunk_shapes(self.space.static_body):
@@ -177,7 +186,7 @@ class World:
     def add_movable(self, spec: dict[str, Any], name: str) -> Movable:
         """Add a pushable object: a dynamic body held by floor friction (pymunk's tank pattern)."""
         mass = spec["mass"]
-        shape: Shape = spec["shape"]
+        shape = shape_of(spec)
         (cx, cy), local = shape.centred()
         moment = local.moment(mass)
         body = pymunk.Body(mass, moment)

@@ -406,3 +406,24 @@ def test_last_standing_by_elimination_triggers():
     assert result.sim_time == pytest.approx(2.0, abs=0.05)
     assert sim.sections["game"].winner == "steady" and result.ranking == ["steady", "quick"]
     assert result.robots["quick"].reason == "eliminated by trigger0"
+
+
+def test_without_a_border_or_arena_zone_the_world_rectangle_bounds_play():
+    """No border and no `arena` zone: a robot whose centre leaves the world rectangle is out."""
+    sim = arena.load_text("""
+max_time: 10
+world: {size: [4, 2], border: false}
+robots:
+  - {name: runner, pose: [1, 1, 0], controller: {class: "controllers.basic_motion:Constant", params: {v: 0.5}},
+     model: {shape: {type: circle, radius: 0.1},
+             drive: {type: differential, wheel_radius: 0.05, axle_half_length: 0.1}}}
+  - {name: stayer, pose: [1, 0.5, 180], controller: {class: "controllers.basic_motion:Constant", params: {v: 0.0}},
+     model: {shape: {type: circle, radius: 0.1},
+             drive: {type: differential, wheel_radius: 0.05, axle_half_length: 0.1}}}
+game:
+  end: [{type: leaves_arena}]
+""")
+    result = sim.run()
+    out = [e for e in result.events if e["type"] == "out"]
+    assert [e["robot"] for e in out] == ["runner"] and out[0]["t"] == pytest.approx(6.0, abs=0.05)
+    assert sim.sections["game"].winner == "stayer"
