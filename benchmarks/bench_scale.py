@@ -1,0 +1,334 @@
+"""Swarm-scale benchmark: cost against robots, obstacles and bitmap size.
+
+Prints, all measured in this run on this machine (nothing is asserted):
+
+1. **robots**: N = 1, 10, 100, 300, 1000 differential robots circling in a 100 x 100 m world
+   with 200 boxes, without sensors and with a 360-beam 10 m lidar at 10 Hz each, dt 0.01:
+   steps/s, real-time factor, µs per robot-step, and the ratio to bare pymunk ``space.step``
+   of the same bodies in the same process (``vs pymunk``: 1.0 would be physics alone);
+2. **obstacles**: 10 ... 10,000 static rects or circles in the same world: load time,
+   the ray caster's preprocessing and rays/s of 360-beam 10 m scans;
+3. **bitmap**: a 100 x 100 m bitmap map of 200² ... 4000² pixels: load time,
+   ``World.occupancy()`` time and rays/s;
+4. **record**: one simulated hour of one robot with a 360-beam lidar at 10 Hz and
+   ``record: {sensors: true}``, in a child process: run time, JSON writing time, file size
+   and the child's peak resident memory after the run and after writing the JSON
+   (``ARENA_ROOT=<checkout>`` measures another checkout's code the same way).
+
+Targets (issue 16; this machine, dt 0.01): 1000 lidar robots RTF >= 1, 300 >= 5, 100 >= 25;
+1000 robots without sensors RTF >= 10; one robot >= 0.5 of bare pymunk; 1,000 static
+circles >= 3 M rays/s; 10,000 obstacles load in <= 2 s; a 4000² bitmap loads in <= 1.5 s
+and ``occupancy()`` returns in <= 0.1 s; a recorded hour peaks at <= 400 MB.
+
+Usage: ``.venv/bin/python benchmarks/bench_scale.py [--robots 1,10,100] [--only robots,obstacles,bitmap,record]
+[--quick]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+import yaml
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent))
+
+import arena  # noqa: E402
+from arena.cli import print_table  # noqa: E402
+from arena.sensors.raycast import RayCaster, raycaster  # noqa: E402
+
+SIZE = 100.0
+BEAMS, RANGE = 360, 10.0
+MODEL = {
+    "shape": {"type": "circle", "radius": 0.2}, "mass": 1.0,
+    "drive": {"type": "differential", "wheel_radius": 0.05, "axle_half_length": 0.15, "max_wheel_speed": 20.0},
+}
+LIDAR = {"name": "lidar", "type": "lidar", "beams": BEAMS, "range": [0.05, RANGE], "rate": 10}
+# each robot circles (radius v/omega = 0.4 m) around a point 0.4 m to its left
+CONTROLLER = {"class": "controllers.basic_motion:Constant", "params": {"v": 0.2, "omega": 0.5}}
+TARGET_RTF = {(100, True): 25.0, (300, True): 5.0, (1000, True): 1.0, (1000, False): 10.0}
+
+
+# 1. robots ------------------------------------------------------------------------------------------
+def swarm_scenario(n: int, lidar: bool, n_boxes: int = 200, seed: int = 0) -> dict[str, Any]:
+    """``n`` robots on a square grid over the world; boxes where no robot's circle reaches."""
+    rng = np.random.default_rng(seed)
+    side = int(math.ceil(math.sqrt(n)))
+    spacing = SIZE / side
+    starts = np.array([((i % side + 0.5) * spacing, (i // side + 0.5) * spacing) for i in range(n)])
+    boxes: list[dict[str, Any]] = []
+    tries = 0
+    while len(boxes) < n_boxes and tries < 200_000:
+        tries += 1
+        x, y = rng.uniform(1.0, SIZE - 1.0, 2)
+        w, h = rng.uniform(0.3, 1.0, 2)
+        # a robot's circle stays within 1.0 m of its start; keep boxes clear of it
+        if np.min(np.hypot(starts[:, 0] - x, starts[:, 1] - y)) < 1.1 + 0.5 * math.hypot(w, h):
+            continue
+        boxes.append({"type": "rect", "center": [float(x), float(y)], "size": [float(w), float(h)],
+                      "heading_deg": float(rng.uniform(0, 180))})
+    model = dict(MODEL, sensors=[LIDAR] if lidar else [])
+    robots = [{"name": f"r{i}", "pose": [float(x), float(y), float(rng.uniform(-180, 180))], "model": model,
+               "controller": CONTROLLER} for i, (x, y) in enumerate(starts)]
+    return {"name": f"scale-{n}{'-lidar' if lidar else ''}", "seed": seed, "dt": 0.01, "max_time": 1e9,
+            "world": {"size": [SIZE, SIZE], "obstacles": boxes}, "robots": robots}
+
+
+def _timed(fn: Callable[[], None], chunk: int, min_time: float, max_steps: int) -> tuple[int, float]:
+    """Call ``fn`` in chunks of ``chunk`` until ``min_time`` has passed; (calls, seconds)."""
+    n, t0 = 0, time.perf_counter()
+    while True:
+        for _ in range(chunk):
+            fn()
+        n += chunk
+        wall = time.perf_counter() - t0
+        if wall >= min_time or n >= max_steps:
+            return n, wall
+
+
+def bench_swarm(n: int, lidar: bool, min_time: float) -> dict[str, float]:
+    t0 = time.perf_counter()
+    sim = arena.load_text(yaml.safe_dump(swarm_scenario(n, lidar)), file=f"<scale-{n}>")
+    load = time.perf_counter() - t0
+    for _ in range(20):   # warm-up: two lidar rounds (numba's compiled code is cached on disk)
+        sim.step()
+    steps, wall = _timed(sim.step, 10, min_time, 100_000)
+    space, sub = sim.world.space, sim.substeps
+    h = sim.dt / sub
+
+    def bare() -> None:
+        for _ in range(sub):
+            space.step(h)
+    base_steps, base = _timed(bare, 10, min(min_time, 2.0), steps)
+    sps = steps / wall
+    return {"robots": n, "lidar": lidar, "load": load, "steps_per_s": sps, "rtf": sps * sim.dt,
+            "us_robot_step": 1e6 / (sps * n), "pymunk_sps": base_steps / base,
+            "vs_pymunk": (base / base_steps) / (wall / steps)}
+
+
+def run_robots(counts: tuple[int, ...], min_time: float) -> list[dict[str, float]]:
+    print(f"1. robots: differential drives circling in a {SIZE:g} x {SIZE:g} m world with 200 boxes, dt 0.01")
+    from arena.world import World
+    RayCaster(World((4.0, 4.0))).cast([[1.0, 1.0]], [[1.0, 0.0]], 1.0)   # load the compiled kernel first
+    rows = []
+    for lidar in (False, True):
+        for n in counts:
+            r = bench_swarm(n, lidar, min_time)
+            rows.append(r)
+            target = TARGET_RTF.get((n, lidar))
+            mark = "" if target is None else f">= {target:g}: {'met' if r['rtf'] >= target else 'MISSED'}"
+            print(f"  N={n:5d} lidar={'yes' if lidar else 'no ':3s} load {r['load']:6.2f} s  "
+                  f"{r['steps_per_s']:10,.1f} steps/s  RTF {r['rtf']:9.3f}  {r['us_robot_step']:8.1f} us/robot-step  "
+                  f"pymunk {r['pymunk_sps']:9,.0f} steps/s  vs pymunk {r['vs_pymunk']:.3f}  {mark}", flush=True)
+    print()
+    print_table(("robots", "lidar", "load s", "steps/s", "RTF", "us/robot-step", "bare pymunk steps/s", "vs pymunk"),
+                [(str(r["robots"]), "yes" if r["lidar"] else "no", f"{r['load']:.2f}", f"{r['steps_per_s']:,.1f}",
+                  f"{r['rtf']:,.3f}", f"{r['us_robot_step']:,.1f}", f"{r['pymunk_sps']:,.0f}",
+                  f"{r['vs_pymunk']:.3f}") for r in rows])
+    return rows
+
+
+# 2. obstacles ---------------------------------------------------------------------------------------
+def obstacle_scenario(count: int, kind: str, seed: int = 1) -> dict[str, Any]:
+    rng = np.random.default_rng(seed)
+    obstacles = []
+    while len(obstacles) < count:
+        x, y = rng.uniform(0.5, SIZE - 0.5, 2)
+        if math.hypot(x - 50.0, y - 50.0) < 1.5:   # the robot's spot
+            continue
+        if kind == "circle":
+            obstacles.append({"type": "circle", "center": [float(x), float(y)], "radius": float(rng.uniform(0.1, 0.4))})
+        else:
+            obstacles.append({"type": "rect", "center": [float(x), float(y)],
+                              "size": [float(v) for v in rng.uniform(0.2, 0.7, 2)],
+                              "heading_deg": float(rng.uniform(0, 180))})
+    return {"name": f"obstacles-{count}-{kind}", "dt": 0.01, "max_time": 1.0,
+            "world": {"size": [SIZE, SIZE], "obstacles": obstacles},
+            "robots": [{"name": "r", "pose": [50.0, 50.0, 0.0], "model": MODEL}]}
+
+
+def scan_origins(world: Any, n: int = 40, seed: int = 3) -> np.ndarray:
+    """Ray origins off the static obstacles (robots stand in free space)."""
+    rng = np.random.default_rng(seed)
+    out: list[tuple[float, float]] = []
+    w, h = world.size
+    while len(out) < n:
+        x, y = rng.uniform(0.5, w - 0.5), rng.uniform(0.5, h - 0.5)
+        if world.is_free(x, y, 0.0):
+            out.append((x, y))
+    return np.array(out)
+
+
+def rays_per_s(caster: RayCaster, pts: np.ndarray, min_time: float) -> float:
+    ang = -math.pi + 2 * math.pi * np.arange(BEAMS) / BEAMS
+    d = np.column_stack([np.cos(ang), np.sin(ang)])
+    caster.cast(pts[0], d, RANGE)
+    n, t0 = 0, time.perf_counter()
+    while True:
+        for p in pts:
+            caster.cast(p, d, RANGE)
+        n += len(pts)
+        wall = time.perf_counter() - t0
+        if wall >= min_time:
+            return n * BEAMS / wall
+
+
+def run_obstacles(counts: tuple[int, ...], min_time: float) -> list[dict[str, Any]]:
+    print(f"2. obstacles: static rects or circles in a {SIZE:g} x {SIZE:g} m world; 360-beam 10 m scans")
+    rows = []
+    for kind in ("rect", "circle"):
+        for count in counts:
+            text = yaml.safe_dump(obstacle_scenario(count, kind))
+            t0 = time.perf_counter()
+            sim = arena.load_text(text, file=f"<obstacles-{count}>")
+            load = time.perf_counter() - t0
+            t0 = time.perf_counter()
+            caster = raycaster(sim.world)
+            build = time.perf_counter() - t0
+            rate = rays_per_s(caster, scan_origins(sim.world), min_time)
+            rows.append({"count": count, "kind": kind, "load": load, "build": build, "rays": rate})
+            print(f"  {count:6d} {kind:6s}  load {load:7.2f} s  caster build {build * 1e3:7.1f} ms  "
+                  f"{rate / 1e6:7.3f} M rays/s", flush=True)
+    print()
+    print_table(("obstacles", "kind", "load s", "caster build ms", "M rays/s"),
+                [(f"{r['count']:,}", r["kind"], f"{r['load']:.2f}", f"{r['build'] * 1e3:.1f}",
+                  f"{r['rays'] / 1e6:.3f}") for r in rows])
+    return rows
+
+
+# 3. bitmap ------------------------------------------------------------------------------------------
+def bitmap_image(px: int, seed: int = 2) -> np.ndarray:
+    """The same 150 boxes and 100 disks (in metres) rasterised at ``px`` x ``px``; 255 free."""
+    rng = np.random.default_rng(seed)
+    res = SIZE / px
+    img = np.full((px, px), 255, dtype=np.uint8)
+    for _ in range(150):
+        x, y = rng.uniform(2.0, SIZE - 4.0, 2)
+        w, h = rng.uniform(0.3, 2.0, 2)
+        c0, c1 = int(x / res), max(int(x / res) + 1, int((x + w) / res))
+        r0, r1 = int(y / res), max(int(y / res) + 1, int((y + h) / res))
+        img[px - r1:px - r0, c0:c1] = 0   # image rows run top-down
+    for _ in range(100):
+        cx, cy = rng.uniform(2.0, SIZE - 2.0, 2)
+        r = rng.uniform(0.2, 1.0)
+        c0, c1 = max(0, int((cx - r) / res)), min(px, int((cx + r) / res) + 1)
+        r0, r1 = max(0, int((cy - r) / res)), min(px, int((cy + r) / res) + 1)
+        xs = (np.arange(c0, c1) + 0.5) * res
+        ys = (np.arange(r0, r1) + 0.5) * res
+        disk = (xs[None, :] - cx) ** 2 + (ys[:, None] - cy) ** 2 <= r * r
+        block = img[px - r1:px - r0, c0:c1]
+        block[disk[::-1]] = 0
+    return img
+
+
+def run_bitmap(sizes: tuple[int, ...], min_time: float) -> list[dict[str, Any]]:
+    from PIL import Image
+    print(f"3. bitmap maps: {SIZE:g} x {SIZE:g} m, 150 boxes and 100 disks rasterised at each size")
+    rows = []
+    with tempfile.TemporaryDirectory() as tmpdir:
+        tmp = Path(tmpdir)
+        for px in sizes:
+            Image.fromarray(bitmap_image(px)).save(tmp / f"map{px}.png")
+            (tmp / f"map{px}.yaml").write_text(f"image: map{px}.png\nresolution: {SIZE / px!r}\norigin: [0, 0, 0]\n")
+            doc = {"name": f"bitmap-{px}", "dt": 0.01, "max_time": 1.0,
+                   "world": {"size": [SIZE, SIZE], "map": f"map{px}.yaml"},
+                   "robots": [{"name": "r", "pose": [1.0, 1.0, 0.0], "model": MODEL}]}
+            path = tmp / f"bitmap{px}.yaml"
+            path.write_text(yaml.safe_dump(doc))
+            t0 = time.perf_counter()
+            sim = arena.load(path)
+            load = time.perf_counter() - t0
+            t0 = time.perf_counter()
+            sim.world.occupancy()
+            occ = time.perf_counter() - t0
+            t0 = time.perf_counter()
+            caster = raycaster(sim.world)
+            build = time.perf_counter() - t0
+            rate = rays_per_s(caster, scan_origins(sim.world), min_time)
+            rows.append({"px": px, "load": load, "occupancy": occ, "build": build, "rays": rate,
+                         "segments": int(sim.world.static_segments.shape[0])})
+            print(f"  {px:5d}^2 px  load {load:7.2f} s  occupancy() {occ:8.3f} s  caster build {build * 1e3:8.1f} ms  "
+                  f"{rate / 1e6:7.3f} M rays/s  ({rows[-1]['segments']:,} segments)", flush=True)
+    print()
+    print_table(("pixels", "load s", "occupancy() s", "caster build ms", "M rays/s", "boundary segments"),
+                [(f"{r['px']}²", f"{r['load']:.2f}", f"{r['occupancy']:.3f}", f"{r['build'] * 1e3:.1f}",
+                  f"{r['rays'] / 1e6:.3f}", f"{r['segments']:,}") for r in rows])
+    return rows
+
+
+# 4. record --------------------------------------------------------------------------------------------
+RECORD_CHILD = """
+import json, os, resource, sys, tempfile, time
+sys.path.insert(0, os.environ["ARENA_ROOT"])
+import arena, yaml
+doc = json.loads(sys.argv[1])
+sim = arena.load_text(yaml.safe_dump(doc))
+t0 = time.perf_counter()
+result = sim.run()
+run_s = time.perf_counter() - t0
+peak_run = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+with tempfile.TemporaryDirectory() as tmp:
+    t0 = time.perf_counter()
+    path = result.to_json(os.path.join(tmp, "run.json"), trajectories=False)
+    json_s = time.perf_counter() - t0
+    size = os.path.getsize(path) / 2 ** 20
+peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+print(json.dumps({"run_s": run_s, "json_s": json_s, "file_mb": size, "peak_run_mb": peak_run,
+                  "peak_mb": peak, "readings": len(result.sensors)}))
+"""
+
+
+def run_record(seconds: float) -> dict[str, float]:
+    print(f"4. record: {seconds:g} simulated s of one robot with a 360-beam lidar at 10 Hz, record: {{sensors: true}}")
+    doc = {"name": "record-hour", "dt": 0.01, "max_time": seconds, "record": {"sensors": True},
+           "world": {"size": [10.0, 10.0], "obstacles": [{"type": "rect", "center": [7.0, 7.0], "size": [1.0, 0.5]}]},
+           "robots": [{"name": "r", "pose": [5.0, 4.0, 0.0], "model": dict(MODEL, sensors=[LIDAR]),
+                       "controller": CONTROLLER}]}
+    env = dict(os.environ, ARENA_ROOT=os.environ.get("ARENA_ROOT", str(HERE.parent)))
+    out = subprocess.run([sys.executable, "-c", RECORD_CHILD, json.dumps(doc)], capture_output=True, text=True,
+                         env=env, cwd=HERE.parent, timeout=7200)
+    if out.returncode != 0:
+        raise RuntimeError(out.stderr)
+    r = json.loads(out.stdout.strip().splitlines()[-1])
+    print(f"  {r['readings']:,} readings  run {r['run_s']:.1f} s  to_json {r['json_s']:.1f} s ({r['file_mb']:,.0f} MB)  "
+          f"peak memory after the run {r['peak_run_mb']:,.0f} MB, after writing {r['peak_mb']:,.0f} MB "
+          f"(target <= 400 MB: {'met' if r['peak_mb'] <= 400 else 'MISSED'})")
+    return r
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--robots", default="1,10,100,300,1000", help="comma-separated robot counts")
+    ap.add_argument("--obstacles", default="10,100,1000,10000", help="comma-separated obstacle counts")
+    ap.add_argument("--bitmaps", default="200,500,1000,2000,4000", help="comma-separated bitmap sizes [px]")
+    ap.add_argument("--only", default="robots,obstacles,bitmap,record", help="which parts to run")
+    ap.add_argument("--record-seconds", type=float, default=3600.0, help="simulated seconds of the record part")
+    ap.add_argument("--quick", action="store_true", help="short timings (noisy)")
+    args = ap.parse_args()
+    parts = set(args.only.split(","))
+    t = 1.0 if args.quick else 4.0
+    if "robots" in parts:
+        run_robots(tuple(int(v) for v in args.robots.split(",")), t)
+        print()
+    if "obstacles" in parts:
+        run_obstacles(tuple(int(v) for v in args.obstacles.split(",")), t / 2)
+        print()
+    if "bitmap" in parts:
+        run_bitmap(tuple(int(v) for v in args.bitmaps.split(",")), t / 2)
+        print()
+    if "record" in parts:
+        run_record(args.record_seconds)
+
+
+if __name__ == "__main__":
+    main()
