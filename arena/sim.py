@@ -33,6 +33,7 @@ from .controller import STATUSES, Controller, Done, FunctionController, Observat
 from .errors import ControllerError
 from .recording import RobotResult, RunResult, Trajectory
 from .robot import Robot
+from .sensors.frame import SensingFrame
 from .world import COLLISION_ROBOT, World
 
 __all__ = ["Simulation", "load", "load_text"]
@@ -104,9 +105,13 @@ class Simulation:
                 sensor.attach(robot, self.dt)
         # record: {sensors: true} keeps every reading as it is sampled (sensors.md)
         self.sensor_log: list[dict[str, Any]] | None = [] if cfg["record"].get("sensors") else None
+        #: what the sensors see each step (arena.sensors.frame), refreshed after every physics step
+        self.frame = SensingFrame(self.world, self.robots)
+        self.frame.update(self.t, self.steps, [robot.read_pose() for robot in self.robots])
+        frame = self.frame
         for robot in self.robots:   # every sensor samples once at start: the first obs is complete
             for sensor in robot.sensors:
-                sensor.reading = sensor.sample(self)
+                sensor.reading = sensor.sample(frame)
                 if self.sensor_log is not None:
                     self._log_reading(robot, sensor)
             self._record(robot)
@@ -264,16 +269,20 @@ class Simulation:
         self.t = steps * dt
         trajectories = self.trajectories
         try:
-            for robot in robots:
-                # Bodies do not move until the next physics step: read each pose once for the
-                # path, sensors, goal check, recording and zones (Robot.pose returns the copy).
-                robot._pose_cache = robot.read_pose()
+            # Bodies do not move until the next physics step: read each pose once for the
+            # path, sensors, goal check, recording and zones (Robot.pose returns the copy),
+            # and hand the sensors one frame of this step.
+            poses = [robot.read_pose() for robot in robots]
+            frame = self.frame
+            frame.update(self.t, steps, poses)
+            for robot, pose in zip(robots, poses):
+                robot._pose_cache = pose
                 robot.track_path()
                 for sensor in robot.sensors:
                     if sensor._after_physics_hook:
-                        sensor.after_physics(self)
+                        sensor.after_physics(frame)
                     if steps % sensor.period_steps == 0:
-                        sensor.reading = sensor.sample(self)
+                        sensor.reading = sensor.sample(frame)
                         if self.sensor_log is not None:
                             self._log_reading(robot, sensor)
                 if robot.status == "running" and robot.goal is not None and self.goal_reached(robot):

@@ -1,6 +1,7 @@
 """The batched ray caster against geometry with known analytic answers (McGough §3.14:
 lidar on a bitmap; §8.4.2 lidar). Both backends (numba grid march, numpy fallback) are
-checked against the closed forms and against each other."""
+checked against the closed forms and against each other, and the culled (indexed) moving
+geometry against testing every robot and object, bit for bit."""
 
 from __future__ import annotations
 
@@ -8,9 +9,11 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings, strategies as st
 
 import arena
-from arena.sensors.raycast import HAVE_NUMBA, MOVABLE, NONE, ROBOT, STATIC, RayCaster, raycaster
+from arena.sensors.raycast import (HAVE_NUMBA, MOVABLE, NONE, ROBOT, STATIC, Bodies, RayCaster, RayHits,
+                                   raycaster)
 from arena.world import World
 
 BACKENDS = ["numpy"] + (["numba"] if HAVE_NUMBA else [])
@@ -229,3 +232,209 @@ def test_robots_and_movables_are_seen_but_not_self(backend, monkeypatch):
                                      robots=sim.robots)
     assert hits.kinds.tolist() == [ROBOT, MOVABLE, ROBOT] and hits.ids.tolist() == [1, 0, 2]
     np.testing.assert_allclose(hits.normals[0], [-1, 0], atol=1e-12)
+
+
+# --- static circles in the grid -----------------------------------------------------------------
+
+def _ray_circle(o: np.ndarray, d: np.ndarray, c: np.ndarray, r: float) -> np.ndarray:
+    """Closed-form entry distance of rays from outside a circle: the smaller root of
+    |o + t d - c|² = r² (d unit), inf when the ray misses or the circle is behind."""
+    rel = o - c
+    b = d @ rel
+    disc = b * b - (rel @ rel - r * r)
+    root = -b - np.sqrt(np.maximum(disc, 0.0))
+    return np.where((disc >= 0) & (root >= 0), root, np.inf)
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(seed=st.integers(0, 2 ** 32 - 1), count=st.sampled_from([1, 7, 60, 400]))
+def test_static_circles_match_the_analytic_ray_circle_distance(backend, seed, count):
+    """Random disks (overlapping allowed) in a 30 x 20 m room: from origins outside every
+    disk, each beam's range is the nearest analytic ray-circle root or the wall's slab
+    distance, to 1e-9; the hit reports the right circle (ties aside)."""
+    rng = np.random.default_rng(seed)
+    world = World((30.0, 20.0))
+    centres = rng.uniform([1, 1], [29, 19], (count, 2))
+    radii = rng.uniform(0.05, 1.5, count)
+    for i, (c, r) in enumerate(zip(centres, radii)):
+        world.add_static({"type": "circle", "center": tuple(c), "radius": float(r)}, f"c{i}")
+    caster = RayCaster(world, backend)
+    origins = []
+    while len(origins) < 6:
+        p = rng.uniform([0.2, 0.2], [29.8, 19.8])
+        if np.all(np.hypot(*(centres - p).T) > radii + 1e-6):
+            origins.append(p)
+    for p in origins:
+        ang, d = beams(360, offset=float(rng.uniform(0, 0.02)))
+        per_circle = np.array([_ray_circle(p, d, c, r) for c, r in zip(centres, radii)])
+        expect = np.minimum(rect_exit(p[0], p[1], ang, 0, 0, 30, 20), per_circle.min(axis=0))
+        rmax = float(rng.uniform(3.0, 40.0))
+        hits = caster.cast(p, d, rmax)
+        expect = np.where(expect <= rmax, expect, np.inf)
+        np.testing.assert_allclose(hits.ranges, expect, rtol=0, atol=1e-9)
+        circ = (hits.prims == 1)
+        best = per_circle.argmin(axis=0)
+        with np.errstate(invalid="ignore"):   # inf - inf where no circle is hit
+            clear = circ & (np.sort(per_circle, axis=0)[min(1, count - 1)] - per_circle.min(axis=0) > 1e-9)
+        assert np.all(hits.prim_ids[clear] == best[clear]) and np.all(hits.kinds[circ] == STATIC)
+        # the normal of a circle hit is radial, facing the origin
+        rad = hits.points[circ] - centres[hits.prim_ids[circ]]
+        np.testing.assert_allclose(hits.normals[circ], rad / np.hypot(*rad.T)[:, None], atol=1e-9)
+
+
+# --- culling the moving geometry ----------------------------------------------------------------
+
+def _moving_world(rng: np.random.Generator, n_movables: int) -> World:
+    world = World((20.0, 15.0))
+    for i in range(12):
+        world.add_static({"type": "rect", "center": tuple(rng.uniform(1, 14, 2)), "size": tuple(rng.uniform(0.2, 1.0, 2)),
+                          "heading": float(rng.uniform(0, 3))}, f"o{i}")
+    world.add_static({"type": "circle", "center": (17.0, 7.0), "radius": 0.6}, "pillar")
+    for i in range(n_movables):
+        x, y = rng.uniform(1, 19), rng.uniform(1, 14)
+        spec = ({"type": "circle", "center": (x, y), "radius": float(rng.uniform(0.05, 0.5))} if i % 2 else
+                {"type": "rect", "center": (x, y), "size": tuple(rng.uniform(0.1, 0.9, 2)), "heading": float(rng.uniform(0, 3))})
+        m = world.add_movable(dict(spec, mass=1.0, floor_friction=0.5), f"m{i}")
+        m.body.angle = float(rng.uniform(-math.pi, math.pi))
+    return world
+
+
+def _robots(rng: np.random.Generator, n: int) -> list:
+    """Stand-ins for robots (an index and a pymunk shape): disks, squares, triangles, hexagons."""
+    import pymunk
+    from types import SimpleNamespace
+    out = []
+    for i in range(n):
+        kind = int(rng.integers(0, 4))
+        if kind == 0:
+            shape = pymunk.Circle(None, float(rng.uniform(0.05, 0.6)))
+        else:
+            k = (4, 3, 6)[kind - 1]
+            a = np.arange(k) * 2 * math.pi / k + rng.uniform(0, 1)
+            r = rng.uniform(0.1, 0.6)
+            shape = pymunk.Poly(None, [(float(r * math.cos(t)), float(r * math.sin(t))) for t in a])
+        out.append(SimpleNamespace(index=i, shape=shape))
+    return out
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 2 ** 32 - 1), n_robots=st.integers(0, 120), n_movables=st.integers(0, 15),
+       crowd=st.floats(0.5, 15.0))
+def test_culled_casts_are_bit_identical_to_testing_every_body(backend, seed, n_robots, n_movables, crowd):
+    """Random robots (disks and polygons, some overlapping, crowded into a square of side
+    ``crowd``) and movable objects: casting against the indexed moving geometry gives
+    exactly (bit for bit, every field) the hits of testing every robot and object, from
+    origins anywhere (inside robots too), each ray ignoring a random robot."""
+    rng = np.random.default_rng(seed)
+    world = _moving_world(rng, n_movables)
+    robots = _robots(rng, n_robots)
+    bodies = Bodies(world.movables, robots)
+    lo = rng.uniform([0, 0], [20 - min(crowd, 20), 15 - min(crowd, 15)])
+    poses = [(m.body.position.x, m.body.position.y, m.body.angle) for m in world.movables]
+    poses += [(float(x), float(y), float(t)) for x, y, t in
+              zip(*(lo + rng.uniform(0, 1, (n_robots, 2)) * np.minimum(crowd, [20, 15])).T, rng.uniform(-4, 4, n_robots))]
+    dyn = bodies.geometry(poses)
+    caster = RayCaster(world, backend)
+    culled = caster.index(dyn)
+    assert culled.indexed and not dyn.indexed
+    n = 600
+    origins = np.vstack([rng.uniform([-1, -1], [21, 16], (n // 2, 2)),                        # anywhere
+                         np.array([p[:2] for p in poses[-n_robots:]] or [(5.0, 5.0)])[rng.integers(0, max(n_robots, 1), n // 2)]
+                         + rng.normal(0, 0.2, (n // 2, 2))])                                  # in the crowd
+    ang = rng.uniform(-math.pi, math.pi, n)
+    ang[:40] = np.round(ang[:40] / (math.pi / 2)) * (math.pi / 2)                            # axis-aligned rays
+    d = np.column_stack([np.cos(ang), np.sin(ang)])
+    rmax = rng.uniform(0.1, 25.0, n)
+    excl = rng.integers(-1, max(n_robots, 1), n)
+    for o, r in ((origins, rmax), (origins[0], 10.0)):           # many origins; one lidar-like origin
+        a = caster.cast(o, d, r, excl, dynamic=dyn)
+        b = caster.cast(o, d, r, excl, dynamic=culled)
+        for field in RayHits._fields:
+            np.testing.assert_array_equal(getattr(b, field), getattr(a, field), err_msg=field)
+
+
+def test_bodies_place_every_outline_as_one_body_alone_would():
+    """The vectorised placement equals placing each body with scalar trigonometry (the
+    arithmetic the caster used per body before), bit for bit, in the documented order."""
+    rng = np.random.default_rng(3)
+    world = _moving_world(rng, 6)
+    robots = _robots(rng, 30)
+    poses = [(m.body.position.x, m.body.position.y, m.body.angle) for m in world.movables]
+    poses += [tuple(float(v) for v in (*rng.uniform(0, 15, 2), rng.uniform(-9, 9))) for _ in robots]
+    dyn = Bodies(world.movables, robots).geometry(poses)
+    segs, circs = [], []
+    outlines = [(m.spec["radius"], None) if m.spec["type"] == "circle" else
+                (None, np.asarray(m.local_polygon.exterior.coords)) for m in world.movables]
+    for r in robots:
+        v = [tuple(p) for p in getattr(r.shape, "get_vertices", lambda: [])()]
+        outlines.append((r.shape.radius, None) if not v else (None, np.array(v + v[:1])))
+    for (x, y, th), (radius, ring) in zip(poses, outlines):
+        if ring is None:
+            circs.append((x, y, radius))
+            continue
+        c, s = math.cos(th), math.sin(th)
+        wx, wy = x + c * ring[:, 0] - s * ring[:, 1], y + s * ring[:, 0] + c * ring[:, 1]
+        segs.append(np.column_stack([wx[:-1], wy[:-1], wx[1:], wy[1:]]))
+    np.testing.assert_array_equal(dyn.seg, np.vstack(segs))
+    np.testing.assert_array_equal(dyn.circ, np.array(circs))
+    kinds = [MOVABLE] * len(world.movables) + [ROBOT] * len(robots)
+    ids = list(range(len(world.movables))) + [r.index for r in robots]
+    per_seg = [(k, i) for (radius, ring), k, i in zip(outlines, kinds, ids) if ring is not None for _ in ring[1:]]
+    assert list(zip(dyn.seg_kind.tolist(), dyn.seg_id.tolist())) == per_seg
+    per_circ = [(k, i) for (radius, ring), k, i in zip(outlines, kinds, ids) if ring is None]
+    assert list(zip(dyn.circ_kind.tolist(), dyn.circ_id.tolist())) == per_circ
+
+
+def test_frame_casts_see_robots_and_objects_as_the_caster_does(monkeypatch):
+    """A simulation's frame (indexed geometry, built once per step) and the caster's own
+    per-call geometry from the robots give identical hits after the robots moved."""
+    sim = arena.load_text(ROBOTS_YAML.replace("sensors: [{name: lidar, type: lidar, beams: 360, range: [0.05, 10]}]",
+                                              "sensors: []"))
+    sim.attach_controller(sim.robots[2], arena.load_controller(lambda obs: arena.Twist(0.3, 0.8)))
+    for _ in range(30):
+        sim.step()
+    ang, d = beams(720, offset=0.003)
+    for i, robot in enumerate(sim.robots):
+        origin = sim.frame.poses[i][:2]
+        a = sim.frame.cast(origin, d, 8.0, exclude_robot=i)
+        b = raycaster(sim.world).cast(origin, d, 8.0, exclude_robot=i, robots=sim.robots)
+        for field in RayHits._fields:
+            np.testing.assert_array_equal(getattr(a, field), getattr(b, field), err_msg=field)
+        assert set(a.kinds.tolist()) >= {STATIC, ROBOT}
+
+
+@pytest.mark.skipif(not HAVE_NUMBA, reason="the bucket grid is the numba backend's index")
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 2 ** 32 - 1), n_robots=st.integers(25, 150), fine=st.sampled_from([1, 10]))
+def test_every_primitive_is_listed_in_every_cell_it_touches(seed, n_robots, fine):
+    """The index's contract, checked cell by cell with shapely: a segment is listed in
+    every cell it meets, a circle in every cell its rim meets (rays from outside hit the
+    rim), for the static grid and the moving bodies' grid (``fine``: ten times the cells);
+    a march that visits the cells a ray crosses then tests every primitive it can hit."""
+    import shapely
+    rng = np.random.default_rng(seed)
+    world = _moving_world(rng, 4)
+    for i in range(30):
+        world.add_static({"type": "circle", "center": tuple(rng.uniform(0, 20, 2)), "radius": float(rng.uniform(0.05, 2))},
+                         f"disk{i}")
+    robots = _robots(rng, n_robots)
+    poses = [(m.body.position.x, m.body.position.y, m.body.angle) for m in world.movables]
+    poses += [(float(rng.uniform(0, 20)), float(rng.uniform(0, 15)), float(rng.uniform(-4, 4))) for _ in robots]
+    caster = RayCaster(world, "numba")
+    bodies = Bodies(world.movables, robots)
+    dyn = caster.index(bodies.geometry(poses), bodies=fine * bodies.n_bodies)
+    for seg, circ, g in ((dyn.seg, dyn.circ, dyn.grid), (caster.segments, caster.circles, caster._grid)):
+        ix, iy = np.meshgrid(np.arange(g.nx), np.arange(g.ny))
+        cells = shapely.box(g.gx0 + ix * g.h, g.gy0 + iy * g.h, g.gx0 + (ix + 1) * g.h, g.gy0 + (iy + 1) * g.h).ravel()
+        lines = shapely.linestrings(seg.reshape(-1, 2, 2))
+        rims = (shapely.get_exterior_ring(shapely.buffer(shapely.points(circ[:, :2]), circ[:, 2], quad_segs=64))
+                if len(circ) else np.array([]))
+        for c, cell in enumerate(cells):
+            listed_s = set(g.items[g.start[c]:g.split[c]].tolist())
+            listed_c = set(g.items[g.split[c]:g.start[c + 1]].tolist())
+            shrunk = shapely.buffer(cell, -1e-7)    # clear of the boundary: no rounding questions
+            need_s = set(np.flatnonzero(shapely.intersects(lines, shrunk)).tolist())
+            need_c = set(np.flatnonzero(shapely.intersects(rims, shrunk)).tolist()) if len(circ) else set()
+            assert need_s <= listed_s and need_c <= listed_c, c

@@ -39,7 +39,7 @@ def lidar_errors(noise, beams=1000, samples=10):
     sim = make_sim([{"name": "l", "type": "lidar", "beams": beams, "noise": noise}])
     s = sensor(sim, "l")
     exact = make_sim([{"name": "l", "type": "lidar", "beams": beams}]).robots[0].sensors[0].reading.ranges
-    return np.concatenate([s.sample(sim).ranges for _ in range(samples)]), np.tile(exact, samples)
+    return np.concatenate([s.sample(sim.frame).ranges for _ in range(samples)]), np.tile(exact, samples)
 
 
 def test_lidar_gaussian_noise():
@@ -62,7 +62,7 @@ def test_lidar_dropout_frequency():
 def test_gps_noise_and_fix_probability():
     sim = make_sim([{"name": "gps", "type": "gps", "sigma": 0.5, "probability": 0.7}], pose=(2.0, 1.5, 0.0))
     s = sensor(sim, "gps")
-    fixes = [s.sample(sim) for _ in range(N)]
+    fixes = [s.sample(sim.frame) for _ in range(N)]
     valid = np.array([f.valid for f in fixes])
     assert abs(valid.mean() - 0.7) <= 3 * math.sqrt(0.21 / N)
     xs = np.array([f.x for f in fixes if f.valid])
@@ -77,7 +77,7 @@ def test_gps_drift_is_a_random_walk():
     (1 Hz: period 1 s)."""
     sim = make_sim([{"name": "gps", "type": "gps", "drift": 0.2}])
     s = sensor(sim, "gps")
-    xs = np.array([s.sample(sim).x for _ in range(N + 1)])
+    xs = np.array([s.sample(sim.frame).x for _ in range(N + 1)])
     check_mean_std(np.diff(xs), 0.0, 0.2)
     assert abs(xs[-1] - 2.0) > 0.0
 
@@ -85,7 +85,7 @@ def test_gps_drift_is_a_random_walk():
 def test_compass_noise_and_bias():
     sim = make_sim([{"name": "c", "type": "compass", "sigma_deg": 2.0, "bias_deg": 1.0}], pose=(2, 1.5, 30))
     s = sensor(sim, "c")
-    th = np.array([s.sample(sim).theta for _ in range(N)])
+    th = np.array([s.sample(sim.frame).theta for _ in range(N)])
     check_mean_std(np.degrees(th) - 30.0, 1.0, 2.0)
 
 
@@ -93,7 +93,7 @@ def test_imu_noise_and_bias():
     sim = make_sim([{"name": "imu", "type": "imu", "gyro": {"sigma": 0.01, "bias": 0.002},
                      "accel": {"sigma": 0.05, "bias": -0.1}}])
     s = sensor(sim, "imu")
-    r = np.array([s.sample(sim) for _ in range(N)])
+    r = np.array([s.sample(sim.frame) for _ in range(N)])
     check_mean_std(r[:, 0], 0.002, 0.01)
     check_mean_std(r[:, 1], -0.1, 0.05)
     check_mean_std(r[:, 2], -0.1, 0.05)

@@ -180,5 +180,5 @@ def test_ir_servo_turns_the_beam():
     assert first.servo.set(math.radians(120)) == pytest.approx(math.pi / 2)   # clamped to +90°
     sim.step()
     sensor = sim.robots[0].sensors[0]
-    after = sensor.sample(sim)
+    after = sensor.sample(sim.frame)
     assert after.ranges[0] == pytest.approx(3.0, abs=1e-6) and after.angles[0] == pytest.approx(math.pi / 2)

@@ -2,7 +2,9 @@
 
 Types: ``pose`` (ground truth), ``lidar``, ``sonar``, ``ir`` (range sensors on the one
 batched ray caster, :mod:`arena.sensors.raycast`), ``bump_ring``, ``encoders``, ``gps``,
-``compass``, ``imu``; ``objects`` (the game layer's ground-truth tracker).
+``compass``, ``imu``; ``objects`` (the game layer's ground-truth tracker). Every sensor
+samples a :class:`~arena.sensors.frame.SensingFrame`, the world as the simulation sees it
+in one step; no sensor imports the simulation or the robot modules.
 """
 
 from __future__ import annotations
@@ -10,6 +12,7 @@ from __future__ import annotations
 from ..config.registry import SENSORS
 
 from .base import Sensor  # noqa: E402
+from .frame import SensingFrame  # noqa: E402
 from .pose import PoseSensor  # noqa: E402
 from .range import IR, Lidar, Sonar  # noqa: E402
 from .bump import BumpRing  # noqa: E402
@@ -19,5 +22,5 @@ from .compass import Compass  # noqa: E402
 from .imu import IMU  # noqa: E402
 from .objects import ObjectsSensor  # noqa: E402  (the game layer's ground-truth sensor)
 
-__all__ = ["SENSORS", "Sensor", "PoseSensor", "Lidar", "Sonar", "IR", "BumpRing", "WheelEncoders",
+__all__ = ["SENSORS", "Sensor", "SensingFrame", "PoseSensor", "Lidar", "Sonar", "IR", "BumpRing", "WheelEncoders",
            "GPS", "Compass", "IMU", "ObjectsSensor"]

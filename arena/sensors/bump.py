@@ -99,7 +99,7 @@ class BumpRing(Sensor):
         self.robot.body.each_arbiter(visit)
         return found
 
-    def after_physics(self, sim: Any) -> None:
+    def after_physics(self, frame: Any) -> None:
         contacts = self._contacts()
         if not contacts and self._idle:
             return   # nothing touches and nothing is pending: the common case, kept cheap
@@ -107,7 +107,7 @@ class BumpRing(Sensor):
         self._contact = None
         if contacts:
             c = np.array(contacts)
-            bx, by, th = self.robot.pose
+            bx, by, th = frame.poses[self.index]
             th += self.mount[2]
             bearing = np.arctan2(c[:, 1] - by, c[:, 0] - bx) - th
             diff = np.abs(_wrap(bearing[:, None] - (self.angles[None, :])))
@@ -125,7 +125,7 @@ class BumpRing(Sensor):
         self._idle = not contacts and not self.state.any()
         self._cached = None
 
-    def sample(self, sim: Any) -> Bump:
+    def sample(self, frame: Any) -> Bump:
         if self._cached is not None:   # unchanged since the last sample (readings are immutable)
             return self._cached
         pressed = tuple(bool(v) for v in self.state)

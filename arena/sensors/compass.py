@@ -33,7 +33,7 @@ class Compass(Sensor):
     """Reading: :class:`~arena.sensors.readings.Heading` ``(theta)``, the mount's world
     heading [rad] in [-π, π), counter-clockwise from +x."""
 
-    def sample(self, sim: Any) -> Heading:
-        _, _, th = self.mount_pose()
+    def sample(self, frame: Any) -> Heading:
+        _, _, th = self.mount_pose(frame)
         noise = self.params["sigma"] * float(self.rng.standard_normal())
         return Heading(wrap(th + self.params["bias"] + noise))

@@ -42,13 +42,13 @@ class GPS(Sensor):
         super().attach(robot, dt)
         self._walk_sigma = self.params["drift"] * math.sqrt(self.period_steps * dt)
 
-    def sample(self, sim: Any) -> GPSFix:
+    def sample(self, frame: Any) -> GPSFix:
         # fixed draws per sample (walk, noise, fix) so the stream does not depend on outcomes
         walk = self.rng.standard_normal(2)
         noise = self.rng.standard_normal(2)
         fix = self.rng.random()
         self.bias = self.bias + self._walk_sigma * walk
-        x, y, _ = self.mount_pose()
+        x, y, _ = self.mount_pose(frame)
         if fix >= self.params["probability"]:
             return GPSFix(math.nan, math.nan, False)
         sigma = self.params["sigma"]

@@ -49,14 +49,14 @@ class IMU(Sensor):
         v = robot.body.velocity
         self._prev_v = (v.x, v.y)
 
-    def after_physics(self, sim: Any) -> None:
+    def after_physics(self, frame: Any) -> None:
         v = self.robot.body.velocity
         px, py = self._prev_v
         self._accel_world = ((v.x - px) / self._dt, (v.y - py) / self._dt)
         self._prev_v = (v.x, v.y)
 
-    def sample(self, sim: Any) -> IMUReading:
-        th = self.robot.body.angle + self.mount[2]
+    def sample(self, frame: Any) -> IMUReading:
+        th = frame.poses[self.index][2] + self.mount[2]
         ax, ay = self._accel_world
         c, s = math.cos(th), math.sin(th)
         z = self.rng.standard_normal(3)

@@ -53,24 +53,25 @@ class ObjectsSensor(Sensor):
 
     def __init__(self, name, params, rng) -> None:
         super().__init__(name, params, rng)
-        self._bodies: list | None = None
+        self._objects: list[int] | None = None   # indices in world.movables
+        self._robots: list[int] = []              # robot indices
 
-    def _select(self, sim) -> None:
+    def _select(self, frame) -> None:
         tags = self.params.get("tags")
-        entries = [("object", m.name, m.tag, m.body) for m in sim.world.movables
-                   if tags is None or m.tag in tags]
-        if self.params.get("robots", True):
-            entries += [("robot", r.name, r.team, r.body) for r in sim.robots if r is not self.robot]
-        self._names = tuple(e[1] for e in entries)
-        self._kinds = tuple(e[0] for e in entries)
-        self._tags = tuple(e[2] for e in entries)
-        self._bodies = [e[3] for e in entries]
+        movables = frame.world.movables
+        self._objects = [i for i, m in enumerate(movables) if tags is None or m.tag in tags]
+        self._robots = ([i for i in range(len(frame.robot_names)) if i != self.index]
+                        if self.params.get("robots", True) else [])
+        self._names = (tuple(movables[i].name for i in self._objects)
+                       + tuple(frame.robot_names[i] for i in self._robots))
+        self._kinds = ("object",) * len(self._objects) + ("robot",) * len(self._robots)
+        self._tags = (tuple(movables[i].tag for i in self._objects)
+                      + tuple(frame.robot_teams[i] for i in self._robots))
 
-    def sample(self, sim) -> Objects:
-        if self._bodies is None:
-            self._select(sim)
-        poses = np.empty((len(self._bodies), 3))
-        for i, body in enumerate(self._bodies):
-            x, y = body.position
-            poses[i] = (x, y, body.angle)
+    def sample(self, frame) -> Objects:
+        if self._objects is None:
+            self._select(frame)
+        objects = frame.movable_poses if self._objects else ()
+        rows = [objects[i] for i in self._objects] + [frame.poses[i] for i in self._robots]
+        poses = np.array(rows, dtype=np.float64).reshape(-1, 3)
         return Objects(self._names, self._kinds, self._tags, poses)

@@ -39,7 +39,7 @@ class WheelEncoders(Sensor):
         self._count: np.ndarray | None = None
         self._last_angles: np.ndarray | None = None
 
-    def sample(self, sim: Any) -> Encoders:
+    def sample(self, frame: Any) -> Encoders:
         drive = self.robot.drive
         angles = np.asarray(drive.wheel_angles, dtype=np.float64).copy()
         if self._count is None:

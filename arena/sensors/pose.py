@@ -14,6 +14,6 @@ __all__ = ["PoseSensor"]
 class PoseSensor(Sensor):
     """Reading: :class:`~arena.Pose` ``(x, y, theta)`` of the robot centre, exact."""
 
-    def sample(self, sim) -> Pose:
-        x, y, th = self.robot.pose
+    def sample(self, frame) -> Pose:
+        x, y, th = frame.poses[self.index]
         return Pose(x, y, th)

@@ -1,7 +1,9 @@
 """Range sensors on the one batched ray caster: lidar, sonar (single or ring) and IR.
 
-All three cast their rays from their mount through :func:`~arena.sensors.raycast.raycaster`
-(the robot's own shape is ignored; other robots and movable objects are seen), then add
+All three cast their rays from their mount through the step's
+:class:`~arena.sensors.frame.SensingFrame` (the one batched caster of
+:mod:`arena.sensors.raycast`; the robot's own shape is ignored, other robots and movable
+objects are seen), then add
 their own seeded noise (:mod:`arena.sensors.noise`). Angles in the readings are in the
 body frame, counter-clockwise from forward.
 
@@ -27,7 +29,6 @@ from ..config.schema import Ctx, Field, Mapping, Number, Str, Vec
 from ..config.registry import SENSORS
 from .base import Sensor, common_fields
 from .noise import apply_range_noise, noise_field
-from .raycast import raycaster
 from .readings import Range, Scan
 
 __all__ = ["RangeSensor", "Lidar", "Sonar", "IR", "Servo", "ring_angles", "sharp_voltage",
@@ -71,11 +72,10 @@ class RangeSensor(Sensor):
         self.range_min, self.range_max = (float(v) for v in params["range"])
         self.noise = params["noise"]
 
-    def cast(self, sim: Any, origins: np.ndarray, angles: np.ndarray):
+    def cast(self, frame: Any, origins: np.ndarray, angles: np.ndarray):
         """Cast rays at world ``angles`` from ``origins`` up to ``range_max``."""
         dirs = np.column_stack([np.cos(angles), np.sin(angles)])
-        return raycaster(sim.world).cast(origins, dirs, self.range_max, exclude_robot=self.robot.index,
-                                         robots=sim.robots)
+        return frame.cast(origins, dirs, self.range_max, exclude_robot=self.index)
 
     def finish(self, ranges: np.ndarray) -> np.ndarray:
         """Noise, then limits: hits nearer than ``range_min`` read ``range_min``; beyond
@@ -130,15 +130,14 @@ class Lidar(RangeSensor):
         self._unit = np.column_stack([np.cos(self.rel_angles), np.sin(self.rel_angles)])
         self._ux, self._uy = self._unit[:, 0].copy(), self._unit[:, 1].copy()
 
-    def sample(self, sim: Any) -> Scan:
-        x, y, th = self.mount_pose()
+    def sample(self, frame: Any) -> Scan:
+        x, y, th = self.mount_pose(frame)
         c, s = math.cos(th), math.sin(th)
         ux, uy = self._ux, self._uy   # beam directions in the sensor frame, rotated to the world
         dirs = np.empty((len(ux), 2))
         np.subtract(c * ux, s * uy, out=dirs[:, 0])
         np.add(s * ux, c * uy, out=dirs[:, 1])
-        hits = raycaster(sim.world).cast(np.array([x, y]), dirs, self.range_max,
-                                         exclude_robot=self.robot.index, robots=sim.robots)
+        hits = frame.cast(np.array([x, y]), dirs, self.range_max, exclude_robot=self.index)
         return Scan(self.finish(hits.ranges), self.angle_min, self.angle_increment,
                     self.range_min, self.range_max)
 
@@ -185,15 +184,15 @@ class Sonar(RangeSensor):
         self.cos_max_incidence = math.cos(params["max_incidence"])
         self.ring_radius = params["ring_radius"]
 
-    def sample(self, sim: Any) -> Range:
-        x, y, th = self.mount_pose()
+    def sample(self, frame: Any) -> Range:
+        x, y, th = self.mount_pose(frame)
         heads = th + self.angles                                   # (count,)
         ox = x + self.ring_radius * np.cos(heads)
         oy = y + self.ring_radius * np.sin(heads)
         n = len(self.offsets)
         origins = np.column_stack([np.repeat(ox, n), np.repeat(oy, n)])
         angles = (heads[:, None] + self.offsets[None, :]).ravel()
-        hits = self.cast(sim, origins, angles)
+        hits = self.cast(frame, origins, angles)
         # incidence: angle between the reversed ray and the surface normal
         cos_inc = -(np.cos(angles) * hits.normals[:, 0] + np.sin(angles) * hits.normals[:, 1])
         echo = np.where(cos_inc >= self.cos_max_incidence - 1e-12, hits.ranges, np.inf)
@@ -315,10 +314,10 @@ class IR(RangeSensor):
         d = sharp_distance(v, self.k, self.d0, self.v0)
         return np.where(np.asarray(v) > floor, np.minimum(d, self.range_max), np.inf)
 
-    def sample(self, sim: Any) -> Range:
-        x, y, th = self.mount_pose()
+    def sample(self, frame: Any) -> Range:
+        x, y, th = self.mount_pose(frame)
         angle = th + self.servo.angle
-        hits = self.cast(sim, np.array([x, y]), np.array([angle]))
+        hits = self.cast(frame, np.array([x, y]), np.array([angle]))
         d = apply_range_noise(hits.ranges, self.noise, self.rng)
         body_angle = np.array([self.mount[2] + self.servo.angle])
         if self.params["output"] == "voltage":
@@ -333,7 +332,7 @@ class IR(RangeSensor):
             out[np.isfinite(out)] = np.round(out[np.isfinite(out)] / res) * res
         return Range(out, body_angle, self.range_min, self.range_max, None, self.servo)
 
-    def record(self, reading: Range) -> Any:
-        data = super().record(reading)
-        data["servo"] = self.servo.angle
+    def fields(self, reading: Range) -> Any:
+        data = super().fields(reading)
+        data["servo"] = self.servo.angle   # the angle, not the handle
         return data

@@ -2,14 +2,20 @@
 
 A batch of rays (origins, unit directions, max ranges) is cast against everything solid:
 the world's static segments and circles (preprocessed once per world into a uniform
-bucket grid), the movable objects and the other robots (gathered each call: they move
-and are few). Ranges are exact for polygon maps, and for bitmap maps exact against the
-image's pixel edges (``World.static_segments`` holds the boundary of the occupied cells).
+bucket grid), the movable objects and the other robots (their *dynamic geometry*, built
+at most once per step, see :class:`Bodies`). Ranges are exact for polygon maps, and for
+bitmap maps exact against the image's pixel edges (``World.static_segments`` holds the
+boundary of the occupied cells).
+
+The dynamic geometry can be *indexed* (:meth:`RayCaster.index`): a second bucket grid,
+rebuilt each step, so a ray only tests the robots and objects in the cells it crosses and
+its cost does not grow with the number of robots. Indexing only skips primitives a ray
+cannot reach: the hits are bit for bit those of testing every primitive.
 
 Two backends give the same answers (same formulas, same tie-breaking: the lowest
-primitive wins a tie): a compiled grid march (numba, the ``fast`` extra, used when
-installed) and a pure-numpy fallback (rays × segments, culled to the scan's bounding
-box). ``ARENA_RAYCAST=numpy`` forces the fallback.
+primitive family, then the lowest index, wins a tie): a compiled grid march (numba, the
+``fast`` extra, used when installed) and a pure-numpy fallback (rays × primitives, culled
+to the scan's bounding box). ``ARENA_RAYCAST=numpy`` forces the fallback.
 
 >>> from arena.world import World
 >>> w = World((4.0, 3.0))
@@ -30,9 +36,12 @@ import pymunk
 if TYPE_CHECKING:  # pragma: no cover
     from ..world import World
 
-__all__ = ["RayCaster", "RayHits", "raycaster", "NONE", "STATIC", "MOVABLE", "ROBOT", "HAVE_NUMBA"]
+__all__ = ["RayCaster", "RayHits", "Dynamic", "Bodies", "raycaster", "NONE", "STATIC", "MOVABLE", "ROBOT",
+           "HAVE_NUMBA"]
 
 NONE, STATIC, MOVABLE, ROBOT = 0, 1, 2, 3
+#: moving geometry of at most this many primitives is tested in full rather than indexed
+INDEX_MIN = 24
 KIND_NAMES = ("none", "static", "movable", "robot")
 
 # primitive families, in tie-breaking order
@@ -44,6 +53,12 @@ try:  # numba is optional (the `fast` extra)
 except ImportError:  # pragma: no cover - exercised only without numba
     _nb = None
     HAVE_NUMBA = False
+
+try:  # pymunk's cffi body getters: the same values as Body.position/.angle, without a Vec2d
+    from pymunk._chipmunk_cffi import lib as _cp
+    _get_pos, _get_angle = _cp.cpBodyGetPosition, _cp.cpBodyGetAngle
+except (ImportError, AttributeError):  # pragma: no cover - another pymunk layout
+    _cp = None
 
 
 class RayHits(NamedTuple):
@@ -62,8 +77,6 @@ class RayHits(NamedTuple):
     ids: np.ndarray
     prims: np.ndarray      # primitive family (-1 none): 0 static seg, 1 static circle, 2/3 dynamic
     prim_ids: np.ndarray   # index within that family
-
-
 # --------------------------------------------------------------------------------------------
 # shared primitive tests (numpy): the compiled kernel uses exactly the same arithmetic
 # --------------------------------------------------------------------------------------------
@@ -109,6 +122,8 @@ def _nearest(t: np.ndarray, skip: np.ndarray | None = None) -> tuple[np.ndarray,
     return best, np.where(np.isfinite(best), idx, -1)
 
 
+
+
 # --------------------------------------------------------------------------------------------
 # compiled backend
 # --------------------------------------------------------------------------------------------
@@ -150,18 +165,31 @@ if HAVE_NUMBA:
         return np.inf
 
     @_jit
-    def _nb_bin_segments(seg, gx0, gy0, h, nx, ny, pad):
-        """CSR lists of the segments touching each (padded) grid cell."""
+    def _nb_bin(seg, circ, gx0, gy0, h, nx, ny, pad):
+        """CSR lists of the primitives touching each (padded) grid cell: cell ``c`` holds
+        segments ``items[start[c]:split[c]]`` and circles ``items[split[c]:start[c + 1]]``.
+        A segment is in the cells its line crosses (SAT on its normal), a circle in the
+        cells its rim crosses (a ray from outside meets a circle on its rim; one from
+        inside sees nothing)."""
         n = seg.shape[0]
-        counts = np.zeros(nx * ny + 1, dtype=np.int64)
+        m = circ.shape[0]
+        nc = nx * ny
+        counts = np.zeros(nc + 1, dtype=np.int64)     # segments per cell, then the CSR starts
+        ccounts = np.zeros(nc, dtype=np.int64)        # circles per cell
+        split = np.zeros(nc, dtype=np.int64)
         items = np.empty(0, dtype=np.int32)
         fill = np.empty(0, dtype=np.int64)
+        cfill = np.empty(0, dtype=np.int64)
         for sweep in range(2):
             if sweep == 1:
-                for k in range(nx * ny):
-                    counts[k + 1] += counts[k]
-                items = np.empty(counts[nx * ny], dtype=np.int32)
+                segs = counts[1:].copy()
+                counts[0] = 0
+                for k in range(nc):
+                    counts[k + 1] = counts[k] + segs[k] + ccounts[k]
+                    split[k] = counts[k] + segs[k]
+                items = np.empty(counts[nc], dtype=np.int32)
                 fill = counts[:-1].copy()
+                cfill = split.copy()
             for j in range(n):
                 x0, y0, x1, y1 = seg[j, 0], seg[j, 1], seg[j, 2], seg[j, 3]
                 ex, ey = x1 - x0, y1 - y0
@@ -190,112 +218,215 @@ if HAVE_NUMBA:
                         else:
                             items[fill[cell]] = j
                             fill[cell] += 1
-        return counts, items
+            for j in range(m):
+                cx, cy, r = circ[j, 0], circ[j, 1], circ[j, 2]
+                ix0 = max(0, int(math.floor((cx - r - pad - gx0) / h)))
+                ix1 = min(nx - 1, int(math.floor((cx + r + pad - gx0) / h)))
+                iy0 = max(0, int(math.floor((cy - r - pad - gy0) / h)))
+                iy1 = min(ny - 1, int(math.floor((cy + r + pad - gy0) / h)))
+                r_out = (r + pad) * (r + pad)
+                r_in = (r - pad) * (r - pad) if r > pad else 0.0
+                for iy in range(iy0, iy1 + 1):
+                    by0 = gy0 + iy * h - pad
+                    by1 = gy0 + (iy + 1) * h + pad
+                    ny_ = max(max(by0 - cy, 0.0), cy - by1)
+                    fy_ = max(cy - by0, by1 - cy)
+                    for ix in range(ix0, ix1 + 1):
+                        bx0 = gx0 + ix * h - pad
+                        bx1 = gx0 + (ix + 1) * h + pad
+                        nx_ = max(max(bx0 - cx, 0.0), cx - bx1)
+                        fx_ = max(cx - bx0, bx1 - cx)
+                        # the rim crosses the cell: its nearest point within r, its farthest beyond
+                        if nx_ * nx_ + ny_ * ny_ > r_out or fx_ * fx_ + fy_ * fy_ < r_in:
+                            continue
+                        cell = iy * nx + ix
+                        if sweep == 0:
+                            ccounts[cell] += 1
+                        else:
+                            items[cfill[cell]] = j
+                            cfill[cell] += 1
+        return counts, split, items
 
     @_jit
-    def _nb_cast(ox, oy, dx, dy, tmax, excl, seg, start, items, gx0, gy0, h, nx, ny,
-                 circ, dseg, dseg_kind, dseg_id, dcirc, dcirc_kind, dcirc_id,
-                 out_t, out_p, out_i, out_pt, out_n, out_kind, out_id):
-        gx1 = gx0 + nx * h
-        gy1 = gy0 + ny * h
-        for r in range(ox.shape[0]):
-            px, py, vx, vy, tm = ox[r], oy[r], dx[r], dy[r], tmax[r]
-            best = np.inf
-            bp = -1
-            bi = -1
-            # --- static segments: march the bucket grid (Amanatides & Woo) ---------------
-            if nx > 0:
+    def _nb_grid(seg, circ, count, cell):
+        """:func:`_build_grid`'s grid: bounds, cell size (``cell <= 0``: about one of
+        ``count`` things per cell, at most ~1M cells), padding and the binned items."""
+        lox = loy = np.inf
+        hix = hiy = -np.inf
+        for j in range(seg.shape[0]):
+            lox = min(lox, min(seg[j, 0], seg[j, 2]))
+            loy = min(loy, min(seg[j, 1], seg[j, 3]))
+            hix = max(hix, max(seg[j, 0], seg[j, 2]))
+            hiy = max(hiy, max(seg[j, 1], seg[j, 3]))
+        for j in range(circ.shape[0]):
+            lox = min(lox, circ[j, 0] - circ[j, 2])
+            loy = min(loy, circ[j, 1] - circ[j, 2])
+            hix = max(hix, circ[j, 0] + circ[j, 2])
+            hiy = max(hiy, circ[j, 1] + circ[j, 2])
+        spanx = max(hix - lox, 1e-6)
+        spany = max(hiy - loy, 1e-6)
+        if cell <= 0.0:
+            cell = max(math.sqrt(spanx * spany / max(count, 1)), max(spanx, spany) / 1024.0)
+        scale = max(max(abs(lox), abs(loy)), max(max(abs(hix), abs(hiy)), 1.0))
+        pad = 1e-9 * scale
+        gx0 = lox - cell * 0.5
+        gy0 = loy - cell * 0.5
+        nx = int(math.ceil((spanx + cell) / cell)) + 1
+        ny = int(math.ceil((spany + cell) / cell)) + 1
+        start, split, items = _nb_bin(seg, circ, gx0, gy0, cell, nx, ny, pad)
+        return start, split, items, gx0, gy0, cell, nx, ny
+
+    def _make_march(fam0: int, dyn: bool):
+        """The grid march for one family pair, specialised at compile time (``fam0`` and
+        ``dyn`` are constants of the compiled code: the static march has no exclusion test)."""
+
+        @_jit
+        def march(ox, oy, dx, dy, tmax, excl, start, split, items, gx0, gy0, h, nx, ny, seg, circ,
+                  seg_kind, seg_id, circ_kind, circ_id, out_t, out_p, out_i):
+            """March every ray through a bucket grid (Amanatides & Woo), keeping its nearest hit.
+
+            ``(out_t, out_p, out_i)[r]`` (range, family, index) is ray r's best hit so far; a
+            primitive replaces it when lexicographically smaller, so the result does not
+            depend on the order in which cells or items are visited. Segments are family
+            ``fam0``, circles ``fam0 + 1``; with ``dyn`` the robot ``excl[r]``'s own
+            primitives are skipped."""
+            gx1 = gx0 + nx * h
+            gy1 = gy0 + ny * h
+            fam1 = fam0 + 1
+            for r in range(ox.shape[0]):
+                px, py, vx, vy, tm = ox[r], oy[r], dx[r], dy[r], tmax[r]
                 t0 = 0.0
                 t1 = tm
-                inside = True
                 if vx != 0.0:
                     a = (gx0 - px) / vx
                     b = (gx1 - px) / vx
                     t0 = max(t0, min(a, b))
                     t1 = min(t1, max(a, b))
                 elif px < gx0 or px > gx1:
-                    inside = False
+                    continue
                 if vy != 0.0:
                     a = (gy0 - py) / vy
                     b = (gy1 - py) / vy
                     t0 = max(t0, min(a, b))
                     t1 = min(t1, max(a, b))
                 elif py < gy0 or py > gy1:
-                    inside = False
-                if inside and t0 <= t1:
-                    sx = px + t0 * vx
-                    sy = py + t0 * vy
-                    ix = min(nx - 1, max(0, int(math.floor((sx - gx0) / h))))
-                    iy = min(ny - 1, max(0, int(math.floor((sy - gy0) / h))))
-                    if vx > 0.0:
-                        stx = 1
-                        tnx = (gx0 + (ix + 1) * h - px) / vx
-                        tdx = h / vx
-                    elif vx < 0.0:
-                        stx = -1
-                        tnx = (gx0 + ix * h - px) / vx
-                        tdx = -h / vx
-                    else:
-                        stx = 0
-                        tnx = np.inf
-                        tdx = np.inf
-                    if vy > 0.0:
-                        sty = 1
-                        tny = (gy0 + (iy + 1) * h - py) / vy
-                        tdy = h / vy
-                    elif vy < 0.0:
-                        sty = -1
-                        tny = (gy0 + iy * h - py) / vy
-                        tdy = -h / vy
-                    else:
-                        sty = 0
-                        tny = np.inf
-                        tdy = np.inf
-                    while True:
-                        cell = iy * nx + ix
-                        for k in range(start[cell], start[cell + 1]):
-                            j = items[k]
-                            t = _nb_seg_t(px, py, vx, vy, seg[j, 0], seg[j, 1], seg[j, 2], seg[j, 3])
-                            if t <= tm and (t < best or (t == best and j < bi)):
-                                best = t
-                                bi = j
-                                bp = 0
-                        texit = min(tnx, tny)
-                        if best <= texit or texit > t1:
+                    continue
+                if t0 > t1:
+                    continue
+                best = out_t[r]
+                bp = out_p[r]
+                bi = out_i[r]
+                ex = excl[r]
+                sx = px + t0 * vx
+                sy = py + t0 * vy
+                ix = min(nx - 1, max(0, int(math.floor((sx - gx0) / h))))
+                iy = min(ny - 1, max(0, int(math.floor((sy - gy0) / h))))
+                if vx > 0.0:
+                    stx = 1
+                    tnx = (gx0 + (ix + 1) * h - px) / vx
+                    tdx = h / vx
+                elif vx < 0.0:
+                    stx = -1
+                    tnx = (gx0 + ix * h - px) / vx
+                    tdx = -h / vx
+                else:
+                    stx = 0
+                    tnx = np.inf
+                    tdx = np.inf
+                if vy > 0.0:
+                    sty = 1
+                    tny = (gy0 + (iy + 1) * h - py) / vy
+                    tdy = h / vy
+                elif vy < 0.0:
+                    sty = -1
+                    tny = (gy0 + iy * h - py) / vy
+                    tdy = -h / vy
+                else:
+                    sty = 0
+                    tny = np.inf
+                    tdy = np.inf
+                while True:
+                    cell = iy * nx + ix
+                    for k in range(start[cell], split[cell]):
+                        j = items[k]
+                        if dyn and seg_kind[j] == 3 and seg_id[j] == ex:
+                            continue
+                        t = _nb_seg_t(px, py, vx, vy, seg[j, 0], seg[j, 1], seg[j, 2], seg[j, 3])
+                        if t <= tm and (t < best or (t == best and (fam0 < bp or (fam0 == bp and j < bi)))):
+                            best = t
+                            bp = fam0
+                            bi = j
+                    for k in range(split[cell], start[cell + 1]):
+                        j = items[k]
+                        if dyn and circ_kind[j] == 3 and circ_id[j] == ex:
+                            continue
+                        t = _nb_circ_t(px, py, vx, vy, circ[j, 0], circ[j, 1], circ[j, 2])
+                        if t <= tm and (t < best or (t == best and (fam1 < bp or (fam1 == bp and j < bi)))):
+                            best = t
+                            bp = fam1
+                            bi = j
+                    texit = min(tnx, tny)
+                    if best <= texit or texit > t1:
+                        break
+                    if tnx < tny:
+                        ix += stx
+                        tnx += tdx
+                        if ix < 0 or ix >= nx:
                             break
-                        if tnx < tny:
-                            ix += stx
-                            tnx += tdx
-                            if ix < 0 or ix >= nx:
-                                break
-                        else:
-                            iy += sty
-                            tny += tdy
-                            if iy < 0 or iy >= ny:
-                                break
-            # --- static circles, then the dynamic primitives (few: brute force) ------------
-            for j in range(circ.shape[0]):
-                t = _nb_circ_t(px, py, vx, vy, circ[j, 0], circ[j, 1], circ[j, 2])
-                if t <= tm and t < best:
-                    best = t
-                    bp = 1
-                    bi = j
-            for j in range(dseg.shape[0]):
-                if dseg_kind[j] == 3 and dseg_id[j] == excl[r]:
-                    continue
-                t = _nb_seg_t(px, py, vx, vy, dseg[j, 0], dseg[j, 1], dseg[j, 2], dseg[j, 3])
-                if t <= tm and t < best:
-                    best = t
-                    bp = 2
-                    bi = j
-            for j in range(dcirc.shape[0]):
-                if dcirc_kind[j] == 3 and dcirc_id[j] == excl[r]:
-                    continue
-                t = _nb_circ_t(px, py, vx, vy, dcirc[j, 0], dcirc[j, 1], dcirc[j, 2])
-                if t <= tm and t < best:
-                    best = t
-                    bp = 3
-                    bi = j
+                    else:
+                        iy += sty
+                        tny += tdy
+                        if iy < 0 or iy >= ny:
+                            break
+                out_t[r] = best
+                out_p[r] = bp
+                out_i[r] = bi
+
+        return march
+
+    _nb_march_static = _make_march(0, False)
+    _nb_march_dynamic = _make_march(2, True)
+
+    @_jit
+    def _nb_cast(ox, oy, dx, dy, tmax, excl,
+                 seg, circ, start, split, items, gx0, gy0, h, nx, ny,
+                 dseg, dseg_kind, dseg_id, dcirc, dcirc_kind, dcirc_id,
+                 indexed, dstart, dsplit, ditems, dgx0, dgy0, dh, dnx, dny,
+                 out_t, out_p, out_i, out_pt, out_n, out_kind, out_id):
+        out_t[:] = np.inf
+        out_p[:] = -1
+        out_i[:] = -1
+        # the static map: march its bucket grid
+        if nx > 0:
+            _nb_march_static(ox, oy, dx, dy, tmax, excl, start, split, items, gx0, gy0, h, nx, ny, seg, circ,
+                             dseg_kind, dseg_id, dcirc_kind, dcirc_id, out_t, out_p, out_i)
+        # robots and movable objects: march their grid, or test every one
+        if indexed:
+            if dnx > 0:
+                _nb_march_dynamic(ox, oy, dx, dy, tmax, excl, dstart, dsplit, ditems, dgx0, dgy0, dh, dnx, dny,
+                                  dseg, dcirc, dseg_kind, dseg_id, dcirc_kind, dcirc_id, out_t, out_p, out_i)
+        for r in range(ox.shape[0]):
+            px, py, vx, vy, tm = ox[r], oy[r], dx[r], dy[r], tmax[r]
+            best = out_t[r]
+            bp = out_p[r]
+            bi = out_i[r]
+            if not indexed:
+                for j in range(dseg.shape[0]):
+                    if dseg_kind[j] == 3 and dseg_id[j] == excl[r]:
+                        continue
+                    t = _nb_seg_t(px, py, vx, vy, dseg[j, 0], dseg[j, 1], dseg[j, 2], dseg[j, 3])
+                    if t <= tm and t < best:
+                        best = t
+                        bp = 2
+                        bi = j
+                for j in range(dcirc.shape[0]):
+                    if dcirc_kind[j] == 3 and dcirc_id[j] == excl[r]:
+                        continue
+                    t = _nb_circ_t(px, py, vx, vy, dcirc[j, 0], dcirc[j, 1], dcirc[j, 2])
+                    if t <= tm and t < best:
+                        best = t
+                        bp = 3
+                        bi = j
             out_t[r] = best
             out_p[r] = bp
             out_i[r] = bi
@@ -311,7 +442,7 @@ if HAVE_NUMBA:
             hy = py + best * vy
             out_pt[r, 0] = hx
             out_pt[r, 1] = hy
-            # the same normal arithmetic as _normals() (numpy)
+            # the same normal arithmetic as _finish() (numpy)
             if bp == 0 or bp == 2:
                 if bp == 0:
                     s0, s1, s2, s3 = seg[bi, 0], seg[bi, 1], seg[bi, 2], seg[bi, 3]
@@ -345,17 +476,181 @@ if HAVE_NUMBA:
 
 
 # --------------------------------------------------------------------------------------------
-# the caster
+# bucket grids
 # --------------------------------------------------------------------------------------------
 
-class _Dynamic(NamedTuple):
+class _Grid(NamedTuple):
+    """CSR bucket grid: cell ``c = iy * nx + ix`` holds the segments
+    ``items[start[c]:split[c]]`` and the circles ``items[split[c]:start[c + 1]]``."""
+
+    start: np.ndarray
+    split: np.ndarray
+    items: np.ndarray
+    gx0: float
+    gy0: float
+    h: float
+    nx: int
+    ny: int
+
+
+_NO_GRID = _Grid(np.zeros(2, dtype=np.int64), np.zeros(1, dtype=np.int64), np.zeros(0, dtype=np.int32),
+                 0.0, 0.0, 1.0, 0, 0)
+
+
+def _prim_bounds(seg: np.ndarray, circ: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per-primitive bounding boxes ``(lo, hi)``, segments then circles, ``(n, 2)`` each."""
+    lo = np.vstack([np.minimum(seg[:, :2], seg[:, 2:]), circ[:, :2] - circ[:, 2:3]])
+    hi = np.vstack([np.maximum(seg[:, :2], seg[:, 2:]), circ[:, :2] + circ[:, 2:3]])
+    return lo, hi
+
+
+def _build_grid(seg: np.ndarray, circ: np.ndarray, count: int, cell: float | None = None) -> _Grid:
+    """A bucket grid over ``seg`` and ``circ`` with about one of ``count`` things (primitives,
+    or bodies) per cell, at most ~1M cells (``cell``: the cell size instead)."""
+    if len(seg) + len(circ) == 0:
+        return _NO_GRID
+    return _Grid(*_nb_grid(seg, circ, count, 0.0 if cell is None else float(cell)))
+
+
+# --------------------------------------------------------------------------------------------
+# dynamic geometry: robots and movable objects at their poses of one step
+# --------------------------------------------------------------------------------------------
+
+class Dynamic(NamedTuple):
+    """Segments and circles of the moving bodies at one instant, in a fixed order
+    (movable objects, then robots; each body's primitives together), with each primitive's
+    kind (MOVABLE/ROBOT) and id (movable index / robot index). ``grid`` (numba) or
+    ``bounds`` (numpy: per-primitive boxes) are set once :meth:`RayCaster.index` has
+    indexed it (``small``: too few primitives to be worth an index); unindexed geometry is
+    tested in full by every ray."""
+
     seg: np.ndarray
     seg_kind: np.ndarray
     seg_id: np.ndarray
     circ: np.ndarray
     circ_kind: np.ndarray
     circ_id: np.ndarray
+    grid: _Grid | None = None
+    bounds: tuple[np.ndarray, np.ndarray] | None = None
+    small: bool = False
 
+    @property
+    def indexed(self) -> bool:
+        """Ready for many casts: indexed, or small enough to test in full."""
+        return self.grid is not None or self.bounds is not None or self.small
+
+
+_I64 = np.zeros(0, dtype=np.int64)
+_EMPTY_DYNAMIC = Dynamic(np.zeros((0, 4)), _I64, _I64, np.zeros((0, 3)), _I64, _I64)
+
+
+class _PolyGroup(NamedTuple):
+    """Polygon bodies whose outlines have the same number of vertices."""
+
+    bodies: np.ndarray    # body indices
+    lx: np.ndarray        # (m, k + 1) closed outline in the body frame
+    ly: np.ndarray
+    rows: np.ndarray      # (m, k) destination rows in the segment array
+
+
+class Bodies:
+    """The moving bodies a ray caster sees, with their outlines in their own frames.
+
+    Bodies are the ``movables`` (:class:`~arena.world.Movable`: ``spec``, ``local_polygon``)
+    then the ``robots`` (anything with ``index`` and a pymunk ``shape``: a Circle or a
+    Poly). :meth:`geometry` places them all at given poses in one vectorised pass, with
+    the same arithmetic (bit for bit) as placing each alone.
+    """
+
+    def __init__(self, movables: Sequence[Any] = (), robots: Sequence[Any] = ()) -> None:
+        outlines: list[tuple[int, int, float, np.ndarray | None]] = []   # (kind, id, radius, ring)
+        for i, movable in enumerate(movables):
+            spec = movable.spec
+            if spec["type"] == "circle":
+                outlines.append((MOVABLE, i, float(spec["radius"]), None))
+            else:
+                ring = np.asarray(movable.local_polygon.exterior.coords, dtype=np.float64)
+                outlines.append((MOVABLE, i, 0.0, ring))
+        for robot in robots:
+            shape = robot.shape
+            if isinstance(shape, pymunk.Circle):
+                outlines.append((ROBOT, robot.index, float(shape.radius), None))
+            else:
+                verts = np.array([tuple(v) for v in shape.get_vertices()], dtype=np.float64)
+                outlines.append((ROBOT, robot.index, 0.0, np.vstack([verts, verts[:1]])))
+        self.n_movables = len(movables)
+        self.n_bodies = len(outlines)
+        circles = [b for b, o in enumerate(outlines) if o[3] is None]
+        self._circle_bodies = np.array(circles, dtype=np.int64)
+        self._radii = np.array([outlines[b][2] for b in circles], dtype=np.float64)
+        self.circ_kind = np.array([outlines[b][0] for b in circles], dtype=np.int64)
+        self.circ_id = np.array([outlines[b][1] for b in circles], dtype=np.int64)
+        polys = [b for b, o in enumerate(outlines) if o[3] is not None]
+        self._poly_bodies = np.array(polys, dtype=np.int64)
+        kinds: list[int] = []
+        ids: list[int] = []
+        first: dict[int, int] = {}
+        for b in polys:
+            kind, ident, _, ring = outlines[b]
+            first[b] = len(kinds)
+            kinds.extend([kind] * (len(ring) - 1))
+            ids.extend([ident] * (len(ring) - 1))
+        self.seg_kind = np.array(kinds, dtype=np.int64)
+        self.seg_id = np.array(ids, dtype=np.int64)
+        self.n_seg = len(kinds)
+        by_size: dict[int, list[int]] = {}
+        for b in polys:
+            by_size.setdefault(len(outlines[b][3]), []).append(b)
+        self._groups = []
+        for k1, members in by_size.items():
+            rings = np.stack([outlines[b][3] for b in members])
+            rows = np.array([first[b] for b in members], dtype=np.int64)[:, None] + np.arange(k1 - 1)
+            self._groups.append(_PolyGroup(np.array(members, dtype=np.int64), np.ascontiguousarray(rings[:, :, 0]),
+                                           np.ascontiguousarray(rings[:, :, 1]), rows))
+
+    def geometry(self, poses: Any) -> Dynamic:
+        """The bodies' :class:`Dynamic` geometry at ``poses`` (``(n_bodies, 3)``: x, y, θ;
+        movable objects first, then robots)."""
+        if self.n_bodies == 0:
+            return _EMPTY_DYNAMIC
+        p = np.asarray(poses, dtype=np.float64).reshape(self.n_bodies, 3)
+        cb = self._circle_bodies
+        circ = np.column_stack([p[cb, 0], p[cb, 1], self._radii]) if len(cb) else _EMPTY_DYNAMIC.circ
+        if self.n_seg:
+            seg = np.empty((self.n_seg, 4))
+            for g in self._groups:
+                x, y = p[g.bodies, 0:1], p[g.bodies, 1:2]
+                th = p[g.bodies, 2].tolist()
+                # math.cos/sin per body, as placing one body alone does (numpy's may differ in the last bit)
+                c = np.array([math.cos(a) for a in th])[:, None]
+                s = np.array([math.sin(a) for a in th])[:, None]
+                wx = x + c * g.lx - s * g.ly
+                wy = y + s * g.lx + c * g.ly
+                seg[g.rows, 0] = wx[:, :-1]
+                seg[g.rows, 1] = wy[:, :-1]
+                seg[g.rows, 2] = wx[:, 1:]
+                seg[g.rows, 3] = wy[:, 1:]
+        else:
+            seg = _EMPTY_DYNAMIC.seg
+        return Dynamic(seg, self.seg_kind if self.n_seg else _I64, self.seg_id if self.n_seg else _I64,
+                       circ, self.circ_kind if len(cb) else _I64, self.circ_id if len(cb) else _I64)
+
+
+def movable_poses(movables: Sequence[Any]) -> list[tuple[float, float, float]]:
+    """``(x, y, θ)`` of each movable object's body, read from pymunk now."""
+    if _cp is not None:
+        out = []
+        for m in movables:
+            body = m.body._body
+            pos = _get_pos(body)
+            out.append((pos.x, pos.y, _get_angle(body)))
+        return out
+    return [(m.body.position.x, m.body.position.y, m.body.angle) for m in movables]
+
+
+# --------------------------------------------------------------------------------------------
+# the caster
+# --------------------------------------------------------------------------------------------
 
 def _per_ray(value: Any, n: int, dtype: Any) -> np.ndarray:
     """``value`` as one entry per ray: a scalar is repeated (as ``np.full`` would, without
@@ -367,17 +662,13 @@ def _per_ray(value: Any, n: int, dtype: Any) -> np.ndarray:
     return np.ascontiguousarray(value, dtype=dtype)
 
 
-_EMPTY_DYNAMIC = _Dynamic(np.zeros((0, 4)), np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64),
-                          np.zeros((0, 3)), np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64))
-
-
 class RayCaster:
     """Casts batches of rays in one world. Build it once per world (see :func:`raycaster`).
 
     Args:
         world: the :class:`~arena.world.World`.
         backend: ``"auto"`` (numba when installed), ``"numba"`` or ``"numpy"``.
-        cell: bucket-grid cell size [m] (default: from the segment density).
+        cell: bucket-grid cell size [m] (default: from the density of static primitives).
     """
 
     def __init__(self, world: "World", backend: str = "auto", cell: float | None = None) -> None:
@@ -393,98 +684,46 @@ class RayCaster:
         self.circles = np.ascontiguousarray(world.static_circles, dtype=np.float64).reshape(-1, 3)
         self._seg_lo = np.minimum(self.segments[:, :2], self.segments[:, 2:])
         self._seg_hi = np.maximum(self.segments[:, :2], self.segments[:, 2:])
-        self._movable_outlines = [self._outline(m) for m in world.movables]
-        self._robot_shapes: dict[int, tuple[Any, float, np.ndarray | None]] = {}
-        self._grid = self._build_grid(cell) if backend == "numba" else None
-
-    # preprocessing ------------------------------------------------------------------------
-    def _build_grid(self, cell: float | None):
-        seg = self.segments
-        if len(seg) == 0:
-            empty = np.zeros(2, dtype=np.int64)
-            return (empty, np.zeros(0, dtype=np.int32), 0.0, 0.0, 1.0, 0, 0)
-        lo, hi = self._seg_lo.min(axis=0), self._seg_hi.max(axis=0)
-        span = np.maximum(hi - lo, 1e-6)
-        if cell is None:
-            # about two segments per occupied cell, at most ~1M cells
-            cell = max(math.sqrt(span[0] * span[1] / len(seg)), float(max(span)) / 1024.0)
-        scale = float(max(np.abs(lo).max(), np.abs(hi).max(), 1.0))
-        pad = 1e-9 * scale
-        gx0, gy0 = lo[0] - cell * 0.5, lo[1] - cell * 0.5
-        nx = int(math.ceil((span[0] + cell) / cell)) + 1
-        ny = int(math.ceil((span[1] + cell) / cell)) + 1
-        start, items = _nb_bin_segments(seg, gx0, gy0, cell, nx, ny, pad)
-        return (start, items, gx0, gy0, cell, nx, ny)
-
-    @staticmethod
-    def _outline(movable) -> tuple[str, Any]:
-        spec = movable.spec
-        if spec["type"] == "circle":
-            return ("circle", float(spec["radius"]))
-        ring = np.asarray(movable.local_polygon.exterior.coords, dtype=np.float64)
-        return ("polygon", ring)
+        self._circ_lo = self.circles[:, :2] - self.circles[:, 2:3]
+        self._circ_hi = self.circles[:, :2] + self.circles[:, 2:3]
+        scale = max(float(np.abs(self.segments).max()) if len(self.segments) else 0.0,
+                    float(np.abs(self._circ_hi).max()) if len(self.circles) else 0.0, 1.0)
+        self._pad = 1e-9 * scale
+        self._bodies: tuple[tuple, Bodies] | None = None
+        # the static grid: about one primitive per cell (circles in it as well as segments)
+        self._grid = (_build_grid(self.segments, self.circles, len(self.segments) + len(self.circles), cell)
+                      if backend == "numba" else None)
 
     # dynamic geometry -------------------------------------------------------------------------
-    def dynamic(self, robots: Sequence[Any] = ()) -> _Dynamic:
-        """Segments and circles of the movable objects and ``robots`` at their current poses."""
-        if not robots and not self.world.movables:
+    def dynamic(self, robots: Sequence[Any] = ()) -> Dynamic:
+        """Unindexed :class:`Dynamic` geometry of the movable objects and ``robots`` (their
+        ``index``, ``shape`` and ``pose``) as they are now."""
+        movables = self.world.movables
+        if not robots and not movables:
             return _EMPTY_DYNAMIC
-        if len(self._movable_outlines) != len(self.world.movables):   # objects added since
-            self._movable_outlines = [self._outline(m) for m in self.world.movables]
-        segs: list[np.ndarray] = []
-        seg_kind: list[int] = []
-        seg_id: list[int] = []
-        circ: list[tuple[float, float, float]] = []
-        circ_kind: list[int] = []
-        circ_id: list[int] = []
-        for i, (movable, (kind, data)) in enumerate(zip(self.world.movables, self._movable_outlines)):
-            body = movable.body
-            x, y = body.position
-            if kind == "circle":
-                circ.append((x, y, data))
-                circ_kind.append(MOVABLE)
-                circ_id.append(i)
-            else:
-                c, s = math.cos(body.angle), math.sin(body.angle)
-                wx = x + c * data[:, 0] - s * data[:, 1]
-                wy = y + s * data[:, 0] + c * data[:, 1]
-                segs.append(np.column_stack([wx[:-1], wy[:-1], wx[1:], wy[1:]]))
-                seg_kind.extend([MOVABLE] * (len(wx) - 1))
-                seg_id.extend([i] * (len(wx) - 1))
-        for robot in robots:
-            desc = self._robot_shapes.get(id(robot))
-            if desc is None or desc[0] is not robot.shape:
-                shape = robot.shape
-                if isinstance(shape, pymunk.Circle):
-                    desc = (shape, float(shape.radius), None)
-                else:
-                    desc = (shape, 0.0, np.array([tuple(v) for v in shape.get_vertices()], dtype=np.float64))
-                self._robot_shapes[id(robot)] = desc
-            x, y, angle = robot.pose   # the body's pose (read once per step by the simulation)
-            if desc[2] is None:
-                circ.append((x, y, desc[1]))
-                circ_kind.append(ROBOT)
-                circ_id.append(robot.index)
-            else:
-                local = desc[2]
-                c, s = math.cos(angle), math.sin(angle)
-                wx = x + c * local[:, 0] - s * local[:, 1]
-                wy = y + s * local[:, 0] + c * local[:, 1]
-                segs.append(np.column_stack([wx, wy, np.roll(wx, -1), np.roll(wy, -1)]))
-                seg_kind.extend([ROBOT] * len(local))
-                seg_id.extend([robot.index] * len(local))
-        empty = _EMPTY_DYNAMIC   # its arrays are never written to: shared for "none of these"
-        return _Dynamic(
-            np.vstack(segs) if segs else empty.seg,
-            np.array(seg_kind, dtype=np.int64) if segs else empty.seg_kind,
-            np.array(seg_id, dtype=np.int64) if segs else empty.seg_id,
-            np.array(circ, dtype=np.float64).reshape(-1, 3) if circ else empty.circ,
-            np.array(circ_kind, dtype=np.int64) if circ else empty.circ_kind,
-            np.array(circ_id, dtype=np.int64) if circ else empty.circ_id)
+        key = (len(movables), tuple(id(r) for r in robots), tuple(r.shape for r in robots))
+        if self._bodies is None or self._bodies[0] != key:
+            self._bodies = (key, Bodies(movables, robots))
+        poses = movable_poses(movables) + [tuple(r.pose) for r in robots]
+        return self._bodies[1].geometry(poses)
+
+    def index(self, dyn: Dynamic, bodies: int | None = None) -> Dynamic:
+        """``dyn`` with its spatial index for this backend (numba: a bucket grid with about
+        one of the ``bodies`` per cell; numpy: per-primitive bounding boxes), built once per
+        step and shared by every ray cast that step."""
+        if dyn.indexed:
+            return dyn
+        if len(dyn.seg) + len(dyn.circ) <= INDEX_MIN:   # testing a few primitives beats a grid
+            return dyn._replace(small=True)
+        if self.backend == "numba":
+            if bodies is None:   # each circle is a body; a polygon body's segments share (kind, id)
+                bodies = len(dyn.circ) + len(np.unique(dyn.seg_id * 4 + dyn.seg_kind))
+            return dyn._replace(grid=_build_grid(dyn.seg, dyn.circ, bodies))
+        return dyn._replace(bounds=_prim_bounds(dyn.seg, dyn.circ))
 
     # casting ---------------------------------------------------------------------------------
     def cast(self, origins: Any, directions: Any, max_range: Any, exclude_robot: Any = -1,
-             robots: Sequence[Any] = (), dynamic: _Dynamic | None = None) -> RayHits:
+             robots: Sequence[Any] = (), dynamic: Dynamic | None = None) -> RayHits:
         """Cast rays; see :class:`RayHits` for the result.
 
         Args:
@@ -492,9 +731,11 @@ class RayCaster:
             directions: ``(R, 2)`` directions (normalised here).
             max_range: scalar or ``(R,)`` [m]; nothing farther is reported.
             exclude_robot: robot index (scalar or ``(R,)``) whose own shape the rays ignore.
-            robots: the robots to see (``sim.robots``: their ``pose``, ``shape`` and ``index``);
-                movable objects are always seen.
-            dynamic: precomputed :meth:`dynamic` geometry (overrides ``robots``).
+            robots: the robots to see (their ``pose``, ``shape`` and ``index``); movable
+                objects are always seen.
+            dynamic: the moving geometry to see instead (:class:`Dynamic`, e.g. a
+                :class:`~arena.sensors.frame.SensingFrame`'s, indexed or not); overrides
+                ``robots`` and the movable objects.
         """
         d = np.asarray(directions, dtype=np.float64).reshape(-1, 2)
         n = len(d)
@@ -517,38 +758,58 @@ class RayCaster:
             normals = np.empty((n, 2))
             kinds = np.empty(n, dtype=np.int64)
             ids = np.empty(n, dtype=np.int64)
-            start, items, gx0, gy0, h, nx, ny = self._grid
-            _nb_cast(ox, oy, dx, dy, tmax, excl, self.segments, start, items, gx0, gy0, h, nx, ny,
-                     self.circles, dyn.seg, dyn.seg_kind, dyn.seg_id, dyn.circ, dyn.circ_kind,
-                     dyn.circ_id, t, prim, pid, points, normals, kinds, ids)
+            g = self._grid
+            dg = dyn.grid if dyn.grid is not None else _NO_GRID
+            _nb_cast(ox, oy, dx, dy, tmax, excl, self.segments, self.circles,
+                     g.start, g.split, g.items, g.gx0, g.gy0, g.h, g.nx, g.ny,
+                     dyn.seg, dyn.seg_kind, dyn.seg_id, dyn.circ, dyn.circ_kind, dyn.circ_id,
+                     dyn.grid is not None, dg.start, dg.split, dg.items, dg.gx0, dg.gy0, dg.h, dg.nx, dg.ny,
+                     t, prim, pid, points, normals, kinds, ids)
             return RayHits(t, points, normals, kinds, ids, prim, pid)
         t, prim, pid = self._cast_numpy(ox, oy, dx, dy, tmax, excl, dyn)
         return self._finish(ox, oy, dx, dy, t, prim, pid, dyn)
 
     def _cast_numpy(self, ox, oy, dx, dy, tmax, excl, dyn):
-        # cull static segments to the scan's bounding box: the numpy "spatial index"
+        # cull to the scan's bounding box: the numpy "spatial index"
         ex, ey = ox + dx * tmax, oy + dy * tmax
         lo = np.array([min(ox.min(), ex.min()), min(oy.min(), ey.min())])
         hi = np.array([max(ox.max(), ex.max()), max(oy.max(), ey.max())])
         keep = np.flatnonzero(np.all(self._seg_hi >= lo, axis=1) & np.all(self._seg_lo <= hi, axis=1))
+        # circles and (indexed) dynamic primitives: the same box, padded against rounding
+        plo, phi = lo - self._pad, hi + self._pad
+        keep_c = np.flatnonzero(np.all(self._circ_hi >= plo, axis=1) & np.all(self._circ_lo <= phi, axis=1))
+        if dyn.bounds is not None:
+            blo, bhi = dyn.bounds
+            inside = np.all(bhi >= plo, axis=1) & np.all(blo <= phi, axis=1)
+            keep_ds = np.flatnonzero(inside[:len(dyn.seg)])
+            keep_dc = np.flatnonzero(inside[len(dyn.seg):])
+        else:
+            keep_ds = keep_dc = None
         per_family = []
         for chunk in (0, 1, 2, 3):
+            sel = None
             if chunk == 0:
+                sel = keep
                 tt = _seg_t(ox, oy, dx, dy, self.segments[keep])
                 skip = None
             elif chunk == 1:
-                tt = _circ_t(ox, oy, dx, dy, self.circles)
+                sel = keep_c
+                tt = _circ_t(ox, oy, dx, dy, self.circles[keep_c])
                 skip = None
             elif chunk == 2:
-                tt = _seg_t(ox, oy, dx, dy, dyn.seg)
-                skip = (dyn.seg_kind[:, None] == ROBOT) & (dyn.seg_id[:, None] == excl[None, :])
+                sel = keep_ds
+                s = slice(None) if sel is None else sel
+                tt = _seg_t(ox, oy, dx, dy, dyn.seg[s])
+                skip = (dyn.seg_kind[s, None] == ROBOT) & (dyn.seg_id[s, None] == excl[None, :])
             else:
-                tt = _circ_t(ox, oy, dx, dy, dyn.circ)
-                skip = (dyn.circ_kind[:, None] == ROBOT) & (dyn.circ_id[:, None] == excl[None, :])
+                sel = keep_dc
+                s = slice(None) if sel is None else sel
+                tt = _circ_t(ox, oy, dx, dy, dyn.circ[s])
+                skip = (dyn.circ_kind[s, None] == ROBOT) & (dyn.circ_id[s, None] == excl[None, :])
             tt = np.where(tt <= tmax[None, :], tt, np.inf)
             best, idx = _nearest(tt, skip)
-            if chunk == 0 and len(keep):
-                idx = np.where(idx >= 0, keep[np.maximum(idx, 0)], -1)
+            if sel is not None and len(sel):   # back to indices in the whole family
+                idx = np.where(idx >= 0, sel[np.maximum(idx, 0)], -1)
             per_family.append((best, idx))
         allt = np.vstack([b for b, _ in per_family])
         fam = np.argmin(allt, axis=0)          # ties: the lowest family, as the kernel does
@@ -594,10 +855,18 @@ class RayCaster:
         return RayHits(ranges, points, normals, kinds, ids, prim, pid)
 
 
+def _static_key(world: "World") -> tuple[int, int]:
+    """Changes when static geometry is added (cheap: called for every frame)."""
+    return (world.static_segments.shape[0], len(world.static_polygons))
+
+
 def raycaster(world: "World") -> RayCaster:
-    """The world's ray caster, built on first use (static geometry preprocessed once)."""
+    """The world's ray caster, built on first use (static geometry preprocessed once, and
+    again only when static obstacles are added)."""
     caster = getattr(world, "raycaster", None)
-    if caster is None or caster.segments.shape[0] != world.static_segments.shape[0]:
+    key = _static_key(world)
+    if caster is None or getattr(caster, "_key", None) != key:
         caster = RayCaster(world)
+        caster._key = key
         world.raycaster = caster  # type: ignore[attr-defined]
     return caster

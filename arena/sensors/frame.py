@@ -1,0 +1,124 @@
+"""The sensing frame: what every sensor reads in one step, built once per step.
+
+After each physics step the simulation reads every robot's pose once and hands the
+sensors one :class:`SensingFrame`: the time, the step, the robots' poses and, built on
+first use that step and then shared by every sensor, the moving geometry (robots and
+movable objects at their poses, spatially indexed) and the movable objects' poses.
+Sensors read the world through the frame only (and their own robot's body, drive and
+contacts, which are the sensor's hardware); they never reach back into the simulation.
+
+Ray casts through :meth:`SensingFrame.cast` see the static map, the movable objects and
+every robot but the caster's own; the moving geometry is indexed in a bucket grid, so a
+ray's cost does not grow with the number of robots, and the hits are bit for bit those
+of testing every robot and object (see :mod:`arena.sensors.raycast`).
+
+>>> import arena
+>>> sim = arena.load_text('''
+... world: {size: [4, 4]}
+... robots:
+...   - {name: a, pose: [1, 2, 0], model: {shape: {type: circle, radius: 0.2},
+...      drive: {type: differential, wheel_radius: 0.05, axle_half_length: 0.1}}}
+...   - {name: b, pose: [3, 2, 0], model: {shape: {type: circle, radius: 0.2},
+...      drive: {type: differential, wheel_radius: 0.05, axle_half_length: 0.1}}}
+... ''')
+>>> frame = sim.frame
+>>> frame.t, frame.poses[1]
+(0.0, (3.0, 2.0, 0.0))
+>>> hits = frame.cast([1.0, 2.0], [[1.0, 0.0], [-1.0, 0.0]], 5.0, exclude_robot=0)
+>>> hits.ranges.round(9).tolist()      # robot b's near side; the wall behind a
+[1.8, 1.0]
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any, Sequence
+
+import numpy as np
+
+from .raycast import Bodies, Dynamic, RayCaster, RayHits, movable_poses, raycaster
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ..world import World
+
+__all__ = ["SensingFrame"]
+
+
+class SensingFrame:
+    """One step's view of the world for the sensors.
+
+    Built once per simulation by the simulation (``sim.frame``) and refreshed by
+    :meth:`update` after every physics step.
+
+    Attributes:
+        world: the :class:`~arena.world.World` (static map, movable objects' names and tags).
+        t: simulated time [s] of this frame.
+        step: physics steps taken so far.
+        poses: ``poses[i]`` is robot ``i``'s ``(x, y, theta)`` this step (robot index order).
+        robot_names, robot_teams: per robot index, fixed for the run.
+    """
+
+    def __init__(self, world: "World", robots: Sequence[Any]) -> None:
+        """``robots``: the simulation's robots; the frame reads their ``index``, ``name``,
+        ``team`` and pymunk ``shape`` (fixed for the run), never their state."""
+        self.world = world
+        self.robot_names: tuple[str, ...] = tuple(r.name for r in robots)
+        self.robot_teams: tuple[str | None, ...] = tuple(getattr(r, "team", None) for r in robots)
+        self._robots = tuple(robots)
+        self.t = 0.0
+        self.step = 0
+        self.poses: list[tuple[float, float, float]] = []
+        self._bodies: Bodies | None = None
+        self._n_movables = -1
+        self._serial = 0                 # counts updates: what was derived in an earlier frame is stale
+        self._movable_poses: list[tuple[float, float, float]] = []
+        self._movable_serial = -1
+        self._caster: RayCaster | None = None   # the caster the frame's dynamic geometry was indexed for
+        self._dynamic: Dynamic | None = None
+        self._dynamic_serial = -1
+
+    def update(self, t: float, step: int, poses: list[tuple[float, float, float]]) -> None:
+        """Start a new frame: time, step and the robots' poses (read once, after physics).
+        What is derived from them is rebuilt on first use in the new frame."""
+        self.t = t
+        self.step = step
+        self.poses = poses
+        self._serial += 1
+
+    # what the sensors read ---------------------------------------------------------------------
+    @property
+    def caster(self) -> RayCaster:
+        """The world's ray caster (static map preprocessed once per world)."""
+        return raycaster(self.world)
+
+    @property
+    def movable_poses(self) -> list[tuple[float, float, float]]:
+        """``(x, y, theta)`` of every movable object (``world.movables`` order), read once per frame."""
+        if self._movable_serial != self._serial:
+            self._movable_poses = movable_poses(self.world.movables)
+            self._movable_serial = self._serial
+        return self._movable_poses
+
+    @property
+    def dynamic(self) -> Dynamic:
+        """The movable objects' and robots' geometry at this frame's poses, indexed for
+        ray casting; built on first use in each frame."""
+        if self._dynamic_serial != self._serial or self._dynamic is None:
+            self._caster = caster = self.caster
+            if self._bodies is None or self._n_movables != len(self.world.movables):   # objects added
+                self._bodies = Bodies(self.world.movables, self._robots)
+                self._n_movables = len(self.world.movables)
+            geometry = self._bodies.geometry(self.movable_poses + self.poses)
+            self._dynamic = caster.index(geometry, bodies=self._bodies.n_bodies)
+            self._dynamic_serial = self._serial
+        return self._dynamic
+
+    def cast(self, origins: Any, directions: Any, max_range: Any, exclude_robot: Any = -1) -> RayHits:
+        """Cast rays against the static map, the movable objects and the robots (all but
+        ``exclude_robot``, an index, scalar or per ray); see
+        :meth:`~arena.sensors.raycast.RayCaster.cast` for the arguments and result."""
+        dynamic = self.dynamic
+        return self._caster.cast(origins, directions, max_range, exclude_robot, dynamic=dynamic)  # type: ignore[union-attr]
+
+    def robot_pose_array(self) -> np.ndarray:
+        """The robots' poses as an ``(N, 3)`` array (a new array each call)."""
+        return np.array(self.poses, dtype=np.float64).reshape(-1, 3)
