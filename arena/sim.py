@@ -31,7 +31,7 @@ from .config.scenario import load_scenario, load_scenario_text
 from .config.schema import Ctx
 from .controller import STATUSES, Controller, Done, FunctionController, Observation, RobotInfo, load_controller
 from .errors import ControllerError
-from .recording import RobotResult, RunResult, Trajectory
+from .recording import RobotResult, RunResult, SensorLog, Trajectory
 from .robot import Robot
 from .sensors.frame import SensingFrame
 from .world import COLLISION_ROBOT, World
@@ -104,7 +104,7 @@ class Simulation:
             for sensor in robot.sensors:
                 sensor.attach(robot, self.dt)
         # record: {sensors: true} keeps every reading as it is sampled (sensors.md)
-        self.sensor_log: list[dict[str, Any]] | None = [] if cfg["record"].get("sensors") else None
+        self.sensor_log: SensorLog | None = SensorLog() if cfg["record"].get("sensors") else None
         #: what the sensors see each step (arena.sensors.frame), refreshed after every physics step
         self.frame = SensingFrame(self.world, self.robots)
         self.frame.update(self.t, self.steps, [robot.read_pose() for robot in self.robots])
@@ -324,12 +324,11 @@ class Simulation:
         return RunResult(scenario=self.name, seed=self.seed, sim_time=round(self.t, 9),
                          wall_time=self.wall_time, steps=self.steps, robots=robots,
                          events=list(self.events), scores=dict(self.scores), ranking=list(self.ranking),
-                         sensors=list(self.sensor_log or []))
+                         sensors=self.sensor_log.snapshot() if self.sensor_log is not None else [])
 
     # internals ----------------------------------------------------------------------------
     def _log_reading(self, robot: Robot, sensor: Any) -> None:
-        self.sensor_log.append({"t": round(self.t, 9), "robot": robot.name, "sensor": sensor.name,  # type: ignore[union-attr]
-                                "reading": sensor.record(sensor.reading)})
+        self.sensor_log.add(robot.name, sensor, round(self.t, 9))  # type: ignore[union-attr]
 
     def observation(self, robot: Robot) -> Observation:
         readings = {s.name: s.reading for s in robot.sensors}
