@@ -27,6 +27,8 @@ from typing import Any, Iterator, Sequence
 
 import numpy as np
 
+from .sensors.base import Sensor
+
 __all__ = ["Trajectory", "SensorLog", "SensorRecords", "RobotResult", "RunResult"]
 
 
@@ -287,7 +289,6 @@ class SensorLog:
         """Log ``sensor.reading`` (of ``robot``, a name) at time ``t``."""
         known = self._streams.get(id(sensor))
         if known is None:
-            from .sensors.base import Sensor
             custom = type(sensor).record is not Sensor.record   # an own JSON form: log that
             stream = _Stream(robot, sensor.name, custom)
             self._streams[id(sensor)] = (sensor, stream)   # holding the sensor keeps its id unique

@@ -46,9 +46,6 @@ LAZY_EXTRAS = frozenset({"pygame", "matplotlib", "dask", "distributed", "gymnasi
 #: Imports under ``if TYPE_CHECKING:`` that name a higher layer's class in annotations only,
 #: with the reason each is still there. Nothing else may reach up, not even for types.
 TYPE_ONLY_UP: dict[tuple[str, str], str] = {
-    ("arena/sensors/base.py", "arena/robot.py"): "sample(sim)/attach(robot): the per-step sensing "
-                                                 "frame replaces them",
-    ("arena/sensors/base.py", "arena/sim.py"): "as above",
     ("arena/sensors/raycast.py", "arena/world.py"): "the ray caster is built from a World's geometry",
     ("arena/sensors/frame.py", "arena/world.py"): "the sensing frame holds the world it shows",
 }
