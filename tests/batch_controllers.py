@@ -52,3 +52,48 @@ class Slow(arena.Controller):
     def step(self, obs):
         time.sleep(self.nap)
         return arena.Twist(self.v, 0.1)
+
+
+class CrashOnce(arena.Controller):
+    """Kills its worker process the first time it runs (it leaves ``marker`` behind), then drives."""
+
+    def __init__(self, marker: str = "") -> None:
+        self.marker = marker
+
+    def step(self, obs):
+        if obs.t >= 0.1 and not os.path.exists(self.marker):
+            open(self.marker, "w").close()
+            os._exit(9)
+        return arena.Twist(0.2)
+
+
+class ResetRaises(arena.Controller):
+    """Raises from ``reset`` (when its robot is built, before any step)."""
+
+    def reset(self, info):
+        raise ValueError("no map for me")
+
+    def step(self, obs):
+        return arena.Twist(0.2)
+
+
+class ResetSleeps(arena.Controller):
+    """Sleeps an hour in ``reset``."""
+
+    def reset(self, info):
+        time.sleep(3600)
+
+    def step(self, obs):
+        return arena.Twist(0.2)
+
+
+class _Unprintable(Exception):
+    def __str__(self):
+        raise RuntimeError("no words")
+
+
+class BrokenError(arena.Controller):
+    """Raises an exception whose ``__str__`` raises too."""
+
+    def step(self, obs):
+        raise _Unprintable()

@@ -11,13 +11,35 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 from typing import Callable, Sequence
 
 from ..errors import ConfigError
-from .worker import WorkerProcess, _failed
+from .worker import WorkerProcess, _failed, _ForkedProc, _keep_warm, _prefork
 
-__all__: list[str] = []   # used by arena.batch.run
+__all__ = ["run_checks"]   # the rest is used by arena.batch.run
+
+#: Wall-clock bound of one pre-run check (building a scenario with a controller) [s].
+CHECK_TIME_LIMIT = 60.0
+
+
+def _run_retrying(wp: WorkerProcess, task: dict, stopped: threading.Event | None = None) -> dict:
+    """``wp.run(task)``, again while its worker dies, up to ``task["retry_crashed"]`` crashes.
+
+    ``task["crashes"]`` counts the crashes recorded for the cell before (a resumed batch);
+    the row of a cell that crashed says how often (``crashes``).
+    """
+    crashes = task.get("crashes", 0)
+    while True:
+        payload = wp.run(task)
+        if payload["row"].get("status") != "crashed":
+            break
+        crashes += 1
+        if crashes > task.get("retry_crashed", 0) or (stopped is not None and stopped.is_set()):
+            break
+    if crashes:
+        payload["row"]["crashes"] = crashes
+    return payload
 
 
 def _run_local(tasks: list[dict], workers: int, on_result: Callable[[dict, dict], None],
-               prestarted: Sequence[WorkerProcess] = ()) -> None:
+               prestarted: Sequence[WorkerProcess] = (), keep_warm: bool = False) -> None:
     local = threading.local()
     pool: list[WorkerProcess] = list(prestarted)
     spare = list(prestarted)
@@ -33,7 +55,7 @@ def _run_local(tasks: list[dict], workers: int, on_result: Callable[[dict, dict]
                 wp = local.wp = spare.pop() if spare else WorkerProcess()
                 if wp not in pool:
                     pool.append(wp)
-        return None if stopped.is_set() else wp.run(task)
+        return None if stopped.is_set() else _run_retrying(wp, task, stopped)
 
     ex = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="arena-batch")
     futures = {ex.submit(work, t): t for t in tasks}
@@ -54,8 +76,35 @@ def _run_local(tasks: list[dict], workers: int, on_result: Callable[[dict, dict]
         raise
     finally:
         ex.shutdown(wait=True, cancel_futures=True)
+        if keep_warm and not stopped.is_set():
+            # children forked by this thread outlive the pool's threads; spawned ones die with
+            # the thread that started them (prctl), so they are not kept
+            warm = [wp for wp in pool if isinstance(wp.proc, _ForkedProc)]
+            _keep_warm(warm)
+            pool = [wp for wp in pool if wp not in warm]
         for wp in pool:
             wp.close()
+
+
+def run_checks(tasks: list[dict], workers: int | None = None, time_limit: float = CHECK_TIME_LIMIT) -> list[dict]:
+    """Run pre-run checks (:func:`arena.batch.worker.run_check` tasks) in worker processes.
+
+    Each check is bounded by ``time_limit`` seconds of wall clock; one that hangs or kills
+    its worker comes back as a ``wall_timeout`` or ``crashed`` row instead of stalling or
+    ending this process. Returns the rows in the order of ``tasks``. The workers, forked from
+    this process, stay warm for the batch that follows (:func:`arena.batch.run.run_batch`).
+    """
+    if not tasks:
+        return []
+    rows: list[dict] = [{}] * len(tasks)
+    numbered = [dict(t, id=str(i), time_limit=time_limit) for i, t in enumerate(tasks)]
+    n = max(1, min(workers or os.cpu_count() or 1, len(tasks)))
+
+    def done(task: dict, payload: dict) -> None:
+        rows[int(task["id"])] = payload["row"]
+
+    _run_local(numbered, n, done, _prefork(n), keep_warm=True)
+    return rows
 
 
 _DASK_LOCAL = threading.local()
@@ -83,7 +132,7 @@ def _dask_task(task: dict) -> dict:
         _DASK_LOCAL.wp = wp
     if _DASK_STOP.is_set():
         return _failed("crashed", "batch interrupted")
-    return wp.run(task)
+    return _run_retrying(wp, task, _DASK_STOP)
 
 
 def _close_dask_children(kill: bool = False) -> None:

@@ -28,18 +28,18 @@ from ..config.scenario import load_scenario
 from ..config.schema import (AnyValue, Ctx, Either, Field, FilePath, KeywordArgs, ListOf, Mapping, Number, Spec,
                              Str)
 from ..config.yamlio import load_file
-from ..controller import Controller, load_controller
-from ..errors import ConfigError, ControllerError
+from ..controller import Controller
+from ..errors import ConfigError
 from ..game import tournament_matches, tournament_sides
 from ..recording import _finite
-from ..sim import Simulation
+from .checks import PreRunChecks
+from .engines import CHECK_TIME_LIMIT
+from .worker import FAILED_STATUSES
 
 __all__ = ["FAILED_STATUSES", "MODES", "METRICS", "DEFAULT_METRICS", "DEFAULT_TIME_LIMIT", "ControllerSpec", "ScenarioEntry",
            "Experiment", "Cell", "controller_ref", "experiment_schema", "load_experiment",
            "experiment_from_parts", "plan"]
 
-
-FAILED_STATUSES = ("error", "wall_timeout", "crashed")
 
 #: Per-robot metrics a row can record (besides ``status``); ``events.<type>`` counts events.
 METRICS = ("time_to_goal", "path_length", "collisions", "final_pose", "reason", "score",
@@ -111,6 +111,7 @@ class Experiment:
     trajectories: str        # "all" | "first_seed" | "none": which runs store trajectories
     description: str | None = None
     mode: str = "grid"       # "grid" | "tournament" (every pair of controllers, both sides)
+    check_failures: list = field(default_factory=list)  # cells failed by pre-run checks (checks.py)
 
 
 @dataclass(frozen=True)
@@ -400,6 +401,7 @@ def _build(doc: dict, where: str, default_name: str) -> Experiment:
         if names.count(e.name) > 1:
             e.name = e.rel[:-5] if e.rel.endswith(".yaml") else e.rel
     controllers = {}
+    checks = PreRunChecks(base)
     cdoc = doc["controllers"]
     for name, spec in cfg["controllers"].items():
         sub = ctx.child("controllers", doc).child(name, cdoc)
@@ -410,11 +412,11 @@ def _build(doc: dict, where: str, default_name: str) -> Experiment:
         controllers[name] = ControllerSpec(name, ref, dict(spec["params"]), spec.get("rate"),
                                            _plain(load_file(model)) if model is not None else None,
                                            str(model) if model is not None else None)
-        _check_controller(controllers[name], {}, sub, base)
+        checks.controller(name, ref, dict(spec["params"]), sub)
     if cfg["mode"] == "tournament" and len(controllers) < 2:
         raise ctx.child("controllers", doc).error(
             f"a tournament needs at least two controllers, got {len(controllers)}")
-    _preflight(entries, controllers, cfg, ctx, doc)
+    _preflight(entries, controllers, cfg, ctx, doc, checks)
     sweep = cfg["sweep"]
     sdoc = doc.get("sweep", {})
     for key, values in sweep.items():
@@ -423,20 +425,27 @@ def _build(doc: dict, where: str, default_name: str) -> Experiment:
             vctx = sub.child(j, values)
             if key.startswith("controller.params."):
                 for spec in controllers.values():
-                    _check_controller(spec, {key.split(".", 2)[2]: value}, vctx, base)
+                    checks.controller(spec.name, spec.ref, {**spec.params, key.split(".", 2)[2]: value}, vctx,
+                                      sweep=(key, value))
             elif key == "controller.rate":
-                Number(gt=0).check(value, vctx)
+                checks.local(lambda value=value, vctx=vctx: Number(gt=0).check(value, vctx))
             else:
-                for entry in entries:
-                    try:
-                        load_scenario(entry.path, {key: value})
-                    except ConfigError as exc:
-                        raise vctx.error(f"sweep value does not fit {entry.rel}: {exc}") from None
+                checks.local(lambda key=key, value=value, vctx=vctx: _check_sweep_value(entries, key, value, vctx))
+    failures = checks.run(time_limit=min(cfg["time_limit"], CHECK_TIME_LIMIT))
     return Experiment(
         name=cfg["name"] or default_name, file=file, base_dir=base, scenarios=entries,
         controllers=controllers, seeds=cfg["seeds"], sweep=sweep, metrics=cfg["metrics"],
         max_time=cfg["max_time"], time_limit=cfg["time_limit"], apply_to=cfg["apply_to"],
-        trajectories=cfg["trajectories"], description=cfg["description"], mode=cfg["mode"])
+        trajectories=cfg["trajectories"], description=cfg["description"], mode=cfg["mode"],
+        check_failures=failures)
+
+
+def _check_sweep_value(entries: list[ScenarioEntry], key: str, value: Any, vctx: Ctx) -> None:
+    for entry in entries:
+        try:
+            load_scenario(entry.path, {key: value})
+        except ConfigError as exc:
+            raise vctx.error(f"sweep value does not fit {entry.rel}: {exc}") from None
 
 
 def _tournament_sides(scfg: dict, path: Path, ctx: Ctx) -> list[list[int]]:
@@ -450,7 +459,7 @@ def _tournament_sides(scfg: dict, path: Path, ctx: Ctx) -> list[list[int]]:
 
 
 def _preflight(entries: list[ScenarioEntry], controllers: dict[str, ControllerSpec], cfg: dict, ctx: Ctx,
-               doc: dict) -> None:
+               doc: dict, checks: PreRunChecks) -> None:
     """Build every scenario with every controller (no step): a controller that cannot drive
     a scenario's robot (a missing sensor, say) fails now, not in the middle of the batch."""
     for cname, spec in controllers.items():
@@ -460,11 +469,7 @@ def _preflight(entries: list[ScenarioEntry], controllers: dict[str, ControllerSp
             overrides: dict[str, Any] = spec.robot_overrides(robots)
             if cfg["max_time"] is not None:
                 overrides["max_time"] = cfg["max_time"]
-            try:
-                Simulation(load_scenario(entry.path, overrides))
-            except ConfigError as exc:
-                raise where.error(f"cannot drive {entry.rel}: {exc} (a controller can bring its own robot: "
-                                  f"`model: robot.yaml` in the experiment, --model for arena compare)") from None
+            checks.scenario(cname, entry.rel, entry.path, overrides, where)
 
 
 def _plain(value: Any) -> Any:
@@ -495,15 +500,6 @@ def _absolute_ref(ref: str, base: Path) -> str:
     if mod and (mod.endswith(".py") or "/" in mod) and not os.path.isabs(mod):
         return f"{(base / mod).resolve()}:{attr}"
     return ref
-
-
-def _check_controller(spec: ControllerSpec, extra: dict, ctx: Ctx, base: Path) -> None:
-    try:
-        load_controller(spec.ref, {**spec.params, **extra}, base_dir=base)
-    except ControllerError as exc:
-        raise ctx.error(str(exc)) from None
-    except Exception as exc:  # a constructor may reject its params in any way
-        raise ctx.error(f"constructing {spec.ref} failed: {exc.__class__.__name__}: {exc}") from None
 
 
 def _driven(entry: ScenarioEntry, apply_to: str) -> list[int]:

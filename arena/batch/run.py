@@ -13,11 +13,14 @@ from pathlib import Path
 
 from ..errors import ConfigError
 from ..recording import _finite
+from .checks import failure_for
 from .engines import _run_dask, _run_local
 from .experiment import FAILED_STATUSES, Cell, Experiment, plan
 from .progress import _Progress
 from .results import _atomic_write, _csv_columns, _finalize, _row, _Writer, read_results
-from .worker import _prefork, _task
+from .worker import _failed, _prefork
+
+DEFAULT_RETRY_CRASHED = 1   # a crashed run is run once more (a worker killed by the system, say)
 
 __all__ = ["BatchOutcome", "run_batch"]
 
@@ -38,12 +41,15 @@ class BatchOutcome:
 
 def run_batch(exp: Experiment, out_dir: str | Path, *, workers: int | None = None, engine: str = "local",
               scheduler: str | None = None, resume: bool = False, force: bool = False,
-              quiet: bool = False) -> BatchOutcome:
+              quiet: bool = False, retry_crashed: int = DEFAULT_RETRY_CRASHED) -> BatchOutcome:
     """Run every cell of ``exp`` not yet recorded in ``out_dir``; return the final rows.
 
     Raises ConfigError when ``out_dir`` already holds results and neither ``resume`` nor
     ``force`` is given. An interrupt (Ctrl-C, SIGTERM) stops the workers, keeps every row
-    already written and re-raises KeyboardInterrupt.
+    already written and re-raises KeyboardInterrupt. A cell whose worker process died
+    (``crashed``) is run again, now or when resumed, until it has crashed ``1 +
+    retry_crashed`` times in all. Cells that failed the experiment's pre-run checks
+    (:mod:`arena.batch.checks`) are recorded with the check's error and not run.
     """
     out = Path(out_dir)
     cells = plan(exp)
@@ -58,22 +64,33 @@ def run_batch(exp: Experiment, out_dir: str | Path, *, workers: int | None = Non
     out.mkdir(parents=True, exist_ok=True)
     existing = read_results(out) if resume else []
     cell_ids = {c.id for c in cells}
-    done_ids = {r["id"] for r in existing if r["id"] in cell_ids}
+    # a crashed cell is run again while it has crashed at most retry_crashed times
+    crashes = {r["id"]: r.get("crashes", 1) for r in existing if r.get("status") == "crashed"}
+    done_ids = {r["id"] for r in existing
+                if r["id"] in cell_ids and crashes.get(r["id"], retry_crashed + 1) > retry_crashed}
     todo = [c for c in cells if c.id not in done_ids]
+    retried = sum(1 for c in todo if c.id in crashes)
     _write_manifest(out, exp, cells)
     workers = max(1, workers or os.cpu_count() or 1)
     first_seed = min(exp.seeds)
     by_task: dict[str, Cell] = {c.id: c for c in todo}
-    tasks = [_task(c, exp, exp.trajectories == "all" or (exp.trajectories == "first_seed" and c.seed == first_seed))
-             for c in todo]
+    checked = [(c, failure_for(c.match or (c.controller,), c.scenario_file, c.sweep, exp.check_failures))
+               for c in todo]
+    tasks = [dict(_task(c, exp, exp.trajectories == "all" or (exp.trajectories == "first_seed" and c.seed == first_seed)),
+                  retry_crashed=retry_crashed, crashes=crashes.get(c.id, 0))
+             for c, failure in checked if failure is None]
+    prefailed = [(c, failure) for c, failure in checked if failure is not None]
     writer = _Writer(out, columns, existing)
     # fork the workers' children now, while this process is warm and has a single thread (for
     # the local engine, and for the Dask LocalCluster we start, whose workers are threads here)
     own_workers = engine == "local" or (engine == "dask" and not scheduler)
-    prestarted = _prefork(min(workers, len(todo))) if own_workers and todo else []
+    prestarted = _prefork(min(workers, len(tasks))) if own_workers and tasks else []
     progress = _Progress(len(cells), len(done_ids), quiet=quiet)
-    if done_ids:
-        progress.log(f"resuming: {len(done_ids)} of {len(cells)} runs already recorded in {jsonl}")
+    if done_ids or retried:
+        progress.log(f"resuming: {len(done_ids)} of {len(cells)} runs already recorded in {jsonl}"
+                     + (f"; {retried} crashed runs run again" if retried else ""))
+    for failure in {id(f): f for _, f in prefailed}.values():
+        progress.log(f"{failure['error']} -> its runs are recorded as {failure['status']}")
     progress.log(f"{exp.name}: {len(todo)} runs on {workers if engine == 'local' or not scheduler else 'the'} "
                  f"{engine} worker{'s' if workers != 1 or scheduler else ''} -> {out}")
     failed = 0
@@ -93,7 +110,9 @@ def run_batch(exp: Experiment, out_dir: str | Path, *, workers: int | None = Non
             raise KeyboardInterrupt
         old_term = signal.signal(signal.SIGTERM, _on_term)
     try:
-        if todo:
+        for cell, failure in prefailed:
+            on_result({"id": cell.id}, _failed(failure["status"], failure["error"]))
+        if tasks:
             if engine == "local":
                 _run_local(tasks, workers, on_result, prestarted)
             elif engine == "dask":
@@ -117,6 +136,21 @@ def run_batch(exp: Experiment, out_dir: str | Path, *, workers: int | None = Non
     if not quiet:
         print(f"{len(todo)} runs in {wall:.1f} s, {total_failed} failed; results: {jsonl}")
     return BatchOutcome(out, len(cells), len(todo), len(done_ids), total_failed, rows, wall)
+
+
+def _task(cell: Cell, exp: Experiment, store_trajectory: bool) -> dict:
+    return {"id": cell.id, "scenario_path": cell.scenario_path,
+            "scenario_rel_cwd": _relpath(cell.scenario_path),
+            "seed": cell.seed, "overrides": cell.overrides, "metrics": list(exp.metrics),
+            "apply_to": "all" if cell.match else exp.apply_to, "trajectory": store_trajectory,
+            "time_limit": exp.time_limit, "match": list(cell.match) if cell.match else None}
+
+
+def _relpath(path: str) -> str:
+    try:
+        return os.path.relpath(path)
+    except ValueError:  # pragma: no cover - another drive on Windows
+        return path
 
 
 def _write_manifest(out: Path, exp: Experiment, cells: list[Cell]) -> None:

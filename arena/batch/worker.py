@@ -9,6 +9,8 @@ forked from a warm, single-threaded parent when possible, else started cold.
 
 from __future__ import annotations
 
+import atexit
+import ctypes
 import os
 import pickle
 import select
@@ -20,28 +22,19 @@ import tempfile
 import threading
 import time
 import traceback
-from typing import Any
+from pathlib import Path
+from typing import Any, Sequence
 
+from ..config.scenario import load_scenario
+from ..controller import load_controller
+from ..errors import ConfigError, ControllerError
 from ..game import match_outcome
-from ..sim import load
-from .experiment import FAILED_STATUSES, Cell, Experiment
+from ..sim import Simulation, load
 
-__all__ = ["run_cell", "WorkerProcess"]
+__all__ = ["FAILED_STATUSES", "run_cell", "run_check", "WorkerProcess", "die_with_parent", "exception_text"]
 
-
-def _task(cell: Cell, exp: Experiment, store_trajectory: bool) -> dict:
-    return {"id": cell.id, "scenario_path": cell.scenario_path,
-            "scenario_rel_cwd": _relpath(cell.scenario_path),
-            "seed": cell.seed, "overrides": cell.overrides, "metrics": list(exp.metrics),
-            "apply_to": "all" if cell.match else exp.apply_to, "trajectory": store_trajectory,
-            "time_limit": exp.time_limit, "match": list(cell.match) if cell.match else None}
-
-
-def _relpath(path: str) -> str:
-    try:
-        return os.path.relpath(path)
-    except ValueError:  # pragma: no cover - another drive on Windows
-        return path
+#: Statuses of a run that gave no result: the run raised, hung past its limit, or its worker died.
+FAILED_STATUSES = ("error", "wall_timeout", "crashed")
 
 
 def _metric(name: str, robot: dict, result: dict) -> Any:
@@ -71,8 +64,7 @@ def run_cell(task: dict) -> dict:
     except BaseException as exc:  # noqa: BLE001 - anything a controller or scenario raises
         if isinstance(exc, KeyboardInterrupt):
             raise
-        row = {"status": "error", "error": f"{exc.__class__.__name__}: {exc}",
-               "traceback": "".join(traceback.format_exception(exc)).strip(),
+        row = {"status": "error", "error": exception_text(exc), "traceback": _traceback_text(exc),
                "wall_time": time.perf_counter() - start}
         return {"row": row, "result": None, "trajectories": None}
     result = res.to_dict(wall_time=False)
@@ -100,6 +92,54 @@ def run_cell(task: dict) -> dict:
     row["wall_time"] = time.perf_counter() - start
     traj = {n: r.trajectory for n, r in res.robots.items()} if task["trajectory"] else None
     return {"row": row, "result": result, "trajectories": traj}
+
+
+def exception_text(exc: BaseException) -> str:
+    """``"Type: message"`` of any exception, even one whose ``__str__`` raises."""
+    try:
+        message = str(exc)
+    except BaseException:  # noqa: BLE001 - a user's exception may break anything
+        message = "<the exception's message could not be read>"
+    return f"{type(exc).__name__}: {message}" if message else type(exc).__name__
+
+
+def _traceback_text(exc: BaseException) -> str:
+    try:
+        return "".join(traceback.format_exception(exc)).strip()
+    except BaseException:  # noqa: BLE001
+        return "".join(traceback.format_tb(exc.__traceback__)).strip() + "\n" + exception_text(exc)
+
+
+def run_check(task: dict) -> dict:
+    """A pre-run check in this process: construct a controller, or build a scenario with it.
+
+    ``task["check"]`` is ``"controller"`` (``ref``, ``params``, ``base_dir``) or
+    ``"scenario"`` (``scenario_path``, ``overrides``: the Simulation is built, which calls the
+    controllers' ``reset``, and not stepped). Returns ``{"row": {"status": "ok"}}`` or a
+    failed row: ``status`` "error" with ``error`` and ``kind``: "config" (a ConfigError),
+    "controller" (a ControllerError: cannot import, bad params) or "raised" (anything else).
+    """
+    start = time.perf_counter()
+    try:
+        if task["check"] == "controller":
+            load_controller(task["ref"], task["params"], base_dir=Path(task["base_dir"]))
+        else:
+            Simulation(load_scenario(task["scenario_path"], task["overrides"]))
+    except BaseException as exc:  # noqa: BLE001 - user code may raise anything
+        if isinstance(exc, KeyboardInterrupt):
+            raise
+        kind = "config" if isinstance(exc, ConfigError) else "controller" if isinstance(exc, ControllerError) else "raised"
+        message = exception_text(exc) if kind == "raised" else _safe_str(exc)
+        return {"row": {"status": "error", "kind": kind, "error": message,
+                        "wall_time": time.perf_counter() - start}, "result": None, "trajectories": None}
+    return {"row": {"status": "ok", "wall_time": time.perf_counter() - start}, "result": None, "trajectories": None}
+
+
+def _safe_str(exc: BaseException) -> str:
+    try:
+        return str(exc)
+    except BaseException:  # noqa: BLE001
+        return exception_text(exc)
 
 
 def _last_line(text: str) -> str:
@@ -148,6 +188,7 @@ def _child_main() -> None:
     init = _recv_blocking(inp)
     if init is None:
         return
+    die_with_parent(init.get("parent", os.getppid()))
     for entry in reversed(init.get("sys_path", [])):
         if entry not in sys.path:
             sys.path.insert(0, entry)
@@ -162,7 +203,40 @@ def _serve(inp, out) -> None:
         task = _recv_blocking(inp)
         if task is None:
             return
-        _send(out, ("done", run_cell(task)))
+        _send(out, ("done", run_check(task) if task.get("check") else run_cell(task)))
+
+
+_PR_SET_PDEATHSIG = 1
+
+
+def die_with_parent(parent: int, *, use_prctl: bool = True, interval: float = 0.5) -> str:
+    """Make this (child) process end when ``parent`` does, even if it is busy in a hung run.
+
+    On Linux the kernel sends SIGKILL on the parent's death (``prctl(PR_SET_PDEATHSIG)``,
+    tied to the parent thread that started the child). Everywhere, and as a second line on
+    Linux, a daemon thread checks every ``interval`` seconds that the parent is still this
+    process's parent (an orphan is re-parented) and ends the process otherwise. Returns the
+    mechanism in use (``"prctl"`` or ``"watch"``).
+    """
+    how = "watch"
+    if use_prctl and sys.platform.startswith("linux"):
+        try:
+            libc = ctypes.CDLL(None, use_errno=True)
+            if libc.prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0) == 0:
+                how = "prctl"
+        except (OSError, AttributeError):   # no libc prctl here: the watch alone
+            pass
+    if os.getppid() != parent:     # the parent died before the signal was armed
+        os._exit(70)
+
+    def watch() -> None:
+        while True:
+            time.sleep(interval)
+            if os.getppid() != parent:
+                os._exit(70)
+
+    threading.Thread(target=watch, name="arena-parent-watch", daemon=True).start()
+    return how
 
 
 _PARENT_FDS: set[int] = set()     # our ends of the forked workers' pipes (a new child closes them)
@@ -182,11 +256,13 @@ class _ForkedProc:
         r_res, w_res = os.pipe()
         sys.stdout.flush()
         sys.stderr.flush()
+        parent = os.getpid()
         pid = os.fork()
         if pid == 0:  # pragma: no cover - the child (coverage does not follow os.fork)
             code = 0
             try:
                 os.setsid()           # its own process group: Ctrl-C is the parent's business
+                die_with_parent(parent)
                 for fd in _PARENT_FDS | {w_task, r_res}:
                     try:
                         os.close(fd)
@@ -247,21 +323,50 @@ def _can_fork() -> bool:
             and os.environ.get("ARENA_BATCH_START", "fork") != "spawn")
 
 
+#: Idle workers the pre-run checks of an experiment leave for the batch that follows (they
+#: have imported the controllers and built each scenario once); at most one per core.
+_WARM: list["WorkerProcess"] = []
+
+
+def _keep_warm(workers: Sequence["WorkerProcess"]) -> None:
+    for wp in workers:
+        if wp.alive() and len(_WARM) < (os.cpu_count() or 1):
+            _WARM.append(wp)
+        else:
+            wp.close()
+
+
+def _close_warm() -> None:
+    while _WARM:
+        _WARM.pop().close()
+
+
+atexit.register(_close_warm)
+
+
 def _prefork(n: int) -> list["WorkerProcess"]:
-    """``n`` workers forked from this process now, or none when forking is not safe here."""
-    if not _can_fork():
-        return []
-    started = []
+    """``n`` idle workers: warm ones the checks left, then forks of this process, or none
+    of the latter when forking is not safe here (the engines then spawn their own)."""
+    started: list[WorkerProcess] = []
+    while _WARM and len(started) < n:
+        wp = _WARM.pop()
+        if wp.alive() and wp.cwd == os.getcwd():
+            started.append(wp)
+        else:
+            wp.close()
+    if len(started) == n or not _can_fork():
+        return started
+    forked: list[WorkerProcess] = []
     try:
-        for _ in range(n):
+        for _ in range(n - len(started)):
             wp = WorkerProcess(fork=True)
             wp._start()
-            started.append(wp)
+            forked.append(wp)
     except (OSError, _Crashed, _Timeout):
-        for wp in started:
+        for wp in forked:
             wp.kill()
-        return []
-    return started
+        return started
+    return started + forked
 
 
 class _Timeout(Exception):
@@ -286,8 +391,14 @@ class WorkerProcess:
         self.log = tempfile.TemporaryFile()
         self._buf = b""
         self.fork = fork
+        self.cwd = os.getcwd()          # where its runs resolve relative paths
+
+    def alive(self) -> bool:
+        """Whether the child process is running (idle or busy)."""
+        return self.proc is not None and self.proc.poll() is None
 
     def _start(self) -> None:
+        self.cwd = os.getcwd()
         self.log.seek(0)
         self.log.truncate()
         self._buf = b""
@@ -298,7 +409,8 @@ class WorkerProcess:
             self.proc = subprocess.Popen(
                 [sys.executable, "-c", "from arena.batch.worker import _child_main; _child_main()"],
                 stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self.log, start_new_session=True)
-            _send(self.proc.stdin, {"sys_path": [p for p in sys.path if p], "cwd": os.getcwd()})
+            _send(self.proc.stdin, {"sys_path": [p for p in sys.path if p], "cwd": os.getcwd(),
+                                    "parent": os.getpid()})
         kind, _ = self._read(time.monotonic() + self.START_TIMEOUT)
         if kind != "ready":  # pragma: no cover - protocol guard
             raise _Crashed(f"worker answered {kind!r} instead of 'ready'")

@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from ..batch import Experiment, experiment_from_parts, load_experiment, run_batch
+from ..batch.run import DEFAULT_RETRY_CRASHED
 from ..config.scenario import parse_overrides
 from ..config.yamlio import loads
 from ..errors import ConfigError
@@ -25,17 +26,23 @@ def _engine_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--scheduler", default=None, metavar="ADDRESS",
                    help="Dask scheduler, e.g. tcp://10.0.0.5:8786 (default: a LocalCluster)")
     p.add_argument("--out", default=None, metavar="DIR", help="results directory")
-    p.add_argument("--resume", action="store_true", help="skip the runs already recorded in DIR")
+    p.add_argument("--resume", action="store_true",
+                   help="skip the runs already recorded in DIR (runs recorded as crashed are run again)")
+    p.add_argument("--retry-crashed", type=int, default=DEFAULT_RETRY_CRASHED, metavar="N",
+                   help="run a run whose worker process died up to N more times, now or on --resume "
+                        f"(default {DEFAULT_RETRY_CRASHED}; 0: never)")
     p.add_argument("--force", action="store_true", help="discard the results already in DIR")
     p.add_argument("--quiet", action="store_true", help="no progress output")
     p.add_argument("--no-report", action="store_true", help="do not write the report at the end")
 
 
 def _run(exp: Experiment, out: str, args: argparse.Namespace) -> int:
+    if args.retry_crashed < 0:
+        raise ConfigError("expected a number of retries >= 0", key="--retry-crashed", found=str(args.retry_crashed))
     if args.scheduler and args.engine != "dask":
         args.engine = "dask"
     outcome = run_batch(exp, out, workers=args.workers, engine=args.engine, scheduler=args.scheduler,
-                        resume=args.resume, force=args.force, quiet=args.quiet)
+                        resume=args.resume, force=args.force, quiet=args.quiet, retry_crashed=args.retry_crashed)
     if not args.no_report:
         write_report(out, quiet=args.quiet)
     return 1 if outcome.failed else 0     # 1 when a run raised, hung or crashed

@@ -88,7 +88,10 @@ class Validate(Command):
             try:
                 doc = load_file(path)
                 if isinstance(doc, dict) and "scenarios" in doc and "controllers" in doc:
-                    load_experiment(path)
+                    failures = load_experiment(path).check_failures
+                    if failures:    # a controller that raises, hangs or crashes when its robot is built
+                        f = failures[0]
+                        raise ConfigError(f["error"], file=f["file"], key=f["key"], line=f["line"])
                 elif isinstance(doc, dict) and "drive" in doc and "world" not in doc:
                     robot_model_schema().check(doc, Ctx(file=str(path)))
                 else:
