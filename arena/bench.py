@@ -22,7 +22,7 @@ import numpy as np
 import yaml
 
 from .sim import load_text
-from .tables import print_table
+from .report.tables import print_table
 
 __all__ = ["core_scenario", "bench_core", "profile_breakdown", "run_core", "BENCHMARKS"]
 

@@ -10,9 +10,12 @@ True
 from __future__ import annotations
 
 import math
-from typing import Iterable, NamedTuple
+from typing import Any, Iterable, NamedTuple
 
-__all__ = ["Pose", "wrap_angle", "body_to_world", "world_to_body", "rotate", "polygon_rings"]
+import numpy as np
+
+__all__ = ["Pose", "wrap_angle", "body_to_world", "body_to_world_array", "world_to_body", "rotate",
+           "polygon_rings"]
 
 
 class Pose(NamedTuple):
@@ -40,6 +43,18 @@ def body_to_world(pose: tuple[float, float, float], point: tuple[float, float]) 
     """A point in the body frame of ``pose`` expressed in the world frame."""
     dx, dy = rotate(point[0], point[1], pose[2])
     return (pose[0] + dx, pose[1] + dy)
+
+
+def body_to_world_array(pose: tuple[float, float, float], points: Any) -> np.ndarray:
+    """``(N, 2)`` body-frame points of ``pose`` in the world frame.
+
+    >>> body_to_world_array((1.0, 0.0, 0.0), [(0.5, 0.5), (0.0, 1.0)]).tolist()
+    [[1.5, 0.5], [1.0, 1.0]]
+    """
+    x, y, th = pose
+    c, s = math.cos(th), math.sin(th)
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    return np.column_stack((x + c * pts[:, 0] - s * pts[:, 1], y + s * pts[:, 0] + c * pts[:, 1]))
 
 
 def world_to_body(pose: tuple[float, float, float], point: tuple[float, float]) -> tuple[float, float]:

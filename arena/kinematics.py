@@ -8,6 +8,10 @@ with its slip, and :func:`maneuverability`) that every drive is an instance of.
 Conventions: φ1 is the right wheel, φ2 the left; the axle length is 2L (§3.12, eq. 3.1).
 Body frame x forward, y left, angles counter-clockwise positive.
 
+One module on purpose, though longer than the others: a cohesive kernel of pure functions
+whose closed forms are checked against the general model they specialise (and both against
+the book), so they are read and tested together.
+
 >>> [round(v, 12) for v in diff_fk(1.0, 4.0, 1.2, 0.8)]   # §3.12.2: circle of radius 20 at v = 1
 [1.0, 0.0, 0.05]
 >>> diff_ik(1.0, 4.0, 1.0, 0.05)

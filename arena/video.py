@@ -15,9 +15,9 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from PIL import Image
 
-from .draw import PALETTE, ROBOT_COLORS, _shade, hud_lines, resolve_color
+from .draw import PALETTE, ROBOT_COLORS, shade, hud_lines, resolve_color
 from .errors import ArenaError, ConfigError
-from .view import Renderer, _frame_size
+from .view import Renderer, frame_size
 
 if TYPE_CHECKING:  # pragma: no cover
     from .sim import Simulation
@@ -40,8 +40,8 @@ class _GifWriter:
         self.duration_cs = max(2, int(round(100.0 / fps)))
         colors = [PALETTE[k][:3] for k in PALETTE]
         for c in ROBOT_COLORS:
-            colors += [resolve_color(c)[:3], resolve_color(_shade(c, 1.45))[:3], resolve_color(_shade(c, 1.35))[:3],
-                       resolve_color(_shade(c, 1.5))[:3]]
+            colors += [resolve_color(c)[:3], resolve_color(shade(c, 1.45))[:3], resolve_color(shade(c, 1.35))[:3],
+                       resolve_color(shade(c, 1.5))[:3]]
         levels = (0, 51, 102, 153, 204, 255)
         colors += [(r, g, b) for r in levels for g in levels for b in levels]
         colors += [(v, v, v) for v in range(8, 256, 16)]
@@ -195,7 +195,7 @@ class VideoRecorder:
         self.path = Path(path)
         self.fps = float(fps)
         self.hud = hud
-        self.size = size or _frame_size(sim.world.size, 640)
+        self.size = size or frame_size(sim.world.size, 640)
         suffix = self.path.suffix.lower()
         # frames fall on whole physics steps: the frame rate actually recorded
         self._period_steps = max(1, int(round(1.0 / (self.fps * sim.dt))))

@@ -447,3 +447,23 @@ def test_shipped_experiments_validate():
     tangent = next(c for c in cells if c.controller == "tangent_bug")
     sensors = [s["type"] for s in tangent.overrides["robots[0].model"]["sensors"]]
     assert "lidar" in sensors
+
+
+def test_set_overrides_every_run_and_names_the_cells(tmp_path):
+    """`set:` puts the same --set style values on every run (and is part of each cell's id);
+    a value no scenario accepts fails at load, at the `set` key."""
+    scenario(tmp_path / "open.yaml", obstacle=False)
+    body = """
+scenarios: [open.yaml]
+controllers: {const: {class: "controllers.basic_motion:Constant", params: {v: 0.3}}}
+seeds: [1, 2]
+"""
+    plain = plan(load_experiment(experiment(tmp_path / "plain.yaml", body)))
+    fixed = plan(load_experiment(experiment(tmp_path / "set.yaml", body + 'set: {"robots[0].goal": [2, 1], max_time: 3}\n')))
+    assert [c.overrides["robots[0].goal"] for c in fixed] == [[2, 1], [2, 1]]
+    assert all(c.overrides["max_time"] == 3 for c in fixed) and "max_time" not in plain[0].overrides
+    assert {c.id for c in fixed}.isdisjoint({c.id for c in plain})
+    run = arena.load(fixed[0].scenario_path, seed=fixed[0].seed, overrides=fixed[0].overrides).run()
+    assert run.sim_time == pytest.approx(3.0)
+    with pytest.raises(ConfigError, match=r"set: does not fit .*open.yaml.*max_time"):
+        load_experiment(experiment(tmp_path / "bad.yaml", body + "set: {max_time: -1}\n"))

@@ -1,8 +1,8 @@
-"""Tournaments through the batch machinery (``mode: tournament``; arena/batch, arena/report.py).
+"""Tournaments through the batch machinery (``mode: tournament``; arena/batch, arena/report).
 
 Every pair of an experiment's controllers meets on each seed from both starting sides, each
-match a batch run; the rows must be the matches :func:`arena.game.tournament` plays, and the
-report the table :func:`arena.game.tournament_table` makes of them.
+match a batch run; the rows must be the outcomes each match gives when it is run directly,
+and the report the table :func:`arena.report.tournament_table` makes of them.
 """
 
 from __future__ import annotations
@@ -16,10 +16,12 @@ from pathlib import Path
 
 import pytest
 
-from arena.batch import load_experiment, plan, read_results, run_batch
+import arena
+from arena.batch import (load_experiment, match_outcome, plan, read_results, run_batch, tournament_matches,
+                         tournament_sides)
+from arena.config import load_scenario
 from arena.errors import ConfigError
-from arena.report import write_report
-from arena.game import tournament, tournament_table
+from arena.report import tournament_table, write_report
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
@@ -54,6 +56,18 @@ def experiment(path: Path, body: str) -> Path:
     return path
 
 
+def direct_matches(scenario: Path, controllers: dict, seeds: list[int]) -> list[dict]:
+    """Every match run here, one after the other (``arena.load`` and the game's outcome): what
+    the batch's isolated workers must agree with."""
+    sides = tournament_sides(load_scenario(scenario))
+    rows = []
+    for seed, a, b in tournament_matches(list(controllers), seeds):
+        overrides = {f"robots[{i}].controller": controllers[name] for name, robots in zip((a, b), sides) for i in robots}
+        sim = arena.load(scenario, seed=seed, overrides=overrides)
+        rows.append({"seed": seed, **match_outcome(sim, sim.run(), (a, b))})
+    return rows
+
+
 def sumo_experiment(tmp_path: Path, seeds: str = "[1, 2]") -> Path:
     ctrl = "\n".join(f"  {n}: {json.dumps(spec)}" for n, spec in SUMO_CONTROLLERS.items())
     return experiment(tmp_path / "sumo_t.yaml", f"""
@@ -68,7 +82,7 @@ trajectories: none
 
 def test_batch_tournament_rows_winners_and_table_match_arena_game(tmp_path):
     """2 controllers x 2 seeds x 2 side orders = 4 matches through `arena batch`: the same
-    matches, winners and scores as arena.game.tournament, and its table in the report."""
+    matches, winners and scores as each match run directly, and its table in the report."""
     exp = sumo_experiment(tmp_path)
     out = tmp_path / "out"
     proc = subprocess.run(ARENA + ["batch", str(exp), "--out", str(out), "--workers", "2"],
@@ -76,7 +90,7 @@ def test_batch_tournament_rows_winners_and_table_match_arena_game(tmp_path):
     assert proc.returncode == 0, proc.stderr
     rows = read_results(out)
     assert len(rows) == 4
-    expected = tournament(SUMO, SUMO_CONTROLLERS, [1, 2])
+    expected = direct_matches(SUMO, SUMO_CONTROLLERS, [1, 2])
     assert len(expected) == 4
 
     def key(r):

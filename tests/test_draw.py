@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import arena
-from arena.draw import Camera, Layers, RecordingCanvas, Scene, _wheel_pairs, hud_lines, robot_color, wheel_layout
+from arena.draw import Camera, Layers, RecordingCanvas, Scene, wheel_pairs, hud_lines, robot_color, wheel_layout
 from arena.shapes import Polygon
 from arena.kinematics import ackermann_wheel_angles
 
@@ -189,15 +189,15 @@ def test_wheel_layout_follows_steering_pods_and_axles():
     layout = wheel_layout(car)
     left, right = ackermann_wheel_angles(0.3, 0.4, 0.3)
     assert [w[2] for w in layout[2:]] == pytest.approx([left, right])
-    pairs = _wheel_pairs(layout)
+    pairs = wheel_pairs(layout)
     assert len(pairs) == 2   # rear axle and the steering beam
     mec = DRIVES.get("mecanum")(DRIVES.schemas()["mecanum"].check(
         {"wheel_radius": 0.05, "half_wheelbase": 0.2, "half_track": 0.15}, Ctx()))
-    assert sorted(round(a[0], 9) for a, _ in _wheel_pairs(wheel_layout(mec))) == [-0.2, 0.2]
+    assert sorted(round(a[0], 9) for a, _ in wheel_pairs(wheel_layout(mec))) == [-0.2, 0.2]
     ddd = DRIVES.get("ddd")(DRIVES.schemas()["ddd"].check(
         {"wheel_radius": 0.05, "pod_half_axle": 0.08, "pod_offset": 0.15}, Ctx()))
     ddd.alpha = 0.4
-    pods = _wheel_pairs(wheel_layout(ddd))
+    pods = wheel_pairs(wheel_layout(ddd))
     assert len(pods) == 2
     front = [p for p in pods if p[0][0] > 0][0]
     mid = ((front[0][0] + front[1][0]) / 2, (front[0][1] + front[1][1]) / 2)

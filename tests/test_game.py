@@ -287,8 +287,9 @@ def test_puck_game_pusher_collects_pucks():
 # tournaments -------------------------------------------------------------------------------------------
 
 def test_tournament_plays_both_sides_and_tabulates():
-    from arena.game import tournament, tournament_table
-    rows = tournament("worlds/games/sumo.yaml", None, seeds=[1])
+    from arena.batch import tournament
+    from arena.report import tournament_table
+    rows = tournament("worlds/games/sumo.yaml", None, seeds=[1], workers=2)
     assert [(r["a"], r["b"], r["a_side"]) for r in rows] == [
         ("SumoCharger", "SumoDodger", "east"), ("SumoDodger", "SumoCharger", "east")]
     assert all(r["winner"] in ("SumoCharger", "SumoDodger", "draw") for r in rows)
@@ -301,14 +302,26 @@ def test_tournament_plays_both_sides_and_tabulates():
     assert sum(int(r[2]) for r in table) == sum(r["winner"] != "draw" for r in rows)
 
 
-def test_tournament_cli(capsys):
+def test_tournament_cli(capsys, tmp_path):
     from arena.cli import main
-    code = main(["tournament", "worlds/games/race.yaml", "--seeds", "1", "--no-swap", "--matches",
+    code = main(["tournament", "worlds/games/race.yaml", "--seeds", "1", "--no-swap", "--matches", "--quiet",
+                 "--out", str(tmp_path / "t"),
                  "-c", "planner=controllers.games:Racer",
                  "-c", "route={class: controllers.games:WaypointRacer, params: {waypoints: [[1.25, 5], [3.75, 5], [3.75, 1], [6.25, 1], [7.2, 5]]}}"])
     out = capsys.readouterr().out
     assert code == 0
     assert "planner" in out and "route" in out and "win_rate" in out
+    rows = [json.loads(line) for line in (tmp_path / "t" / "results.jsonl").read_text().splitlines()]
+    assert [(r["a"], r["b"]) for r in rows] == [("planner", "route")]    # --no-swap: one side order
+    assert (tmp_path / "t" / "report.md").exists()
+
+
+def test_tournament_cli_reads_contestants_with_the_strict_yaml_reader(capsys, tmp_path):
+    from arena.cli import main
+    code = main(["tournament", "worlds/games/race.yaml", "--out", str(tmp_path / "t"),
+                 "-c", "a=controllers.games:Racer", "-c", "b={class: controllers.games:Racer, class: x}"])
+    assert code == 2
+    assert "duplicate key 'class'" in capsys.readouterr().err
 
 
 # bad rules fail at load time with the key path -----------------------------------------------------------

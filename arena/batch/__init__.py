@@ -16,9 +16,12 @@ crash, a kill or Ctrl-C; ``resume=True`` skips the cells already recorded. Each 
 child process that the engine kills when a run exceeds its wall-clock limit and replaces
 when it dies, so one bad run never stops the batch.
 
-Modules: :mod:`.experiment` (the file and its grid), :mod:`.worker` (one run; isolated
-child processes), :mod:`.engines` (local, Dask), :mod:`.results` (the results directory),
-:mod:`.progress`, :mod:`.run` (:func:`run_batch`); ``arena batch|compare`` is :mod:`arena.cli.batch`.
+Modules: :mod:`.schema` (the file's keys), :mod:`.experiment` (the validated file),
+:mod:`.plan` (its grid of cells), :mod:`.tournament` (sides, matches and outcomes of a
+``mode: tournament`` experiment), :mod:`.worker` (one run; isolated child processes),
+:mod:`.engines` (local, Dask), :mod:`.results` (the results directory), :mod:`.progress`,
+:mod:`.run` (:func:`run_batch`, :func:`tournament`); ``arena batch|compare|tournament`` is
+:mod:`arena.cli.batch`.
 
 >>> from arena.batch import controller_ref
 >>> controller_ref("goto_pid")
@@ -27,12 +30,16 @@ child processes), :mod:`.engines` (local, Dask), :mod:`.results` (the results di
 
 from __future__ import annotations
 
-from .experiment import (DEFAULT_METRICS, FAILED_STATUSES, METRICS, Cell, ControllerSpec, Experiment,
-                         controller_ref, experiment_from_parts, experiment_schema, load_experiment, plan)
+from .experiment import (ControllerSpec, Experiment, controller_ref, experiment_from_doc, experiment_from_parts,
+                         load_experiment, tournament_experiment)
+from .plan import Cell, plan
 from .results import read_results
-from .run import BatchOutcome, run_batch
-from .worker import WorkerProcess, run_cell
+from .run import BatchOutcome, run_batch, tournament
+from .schema import DEFAULT_METRICS, METRICS, experiment_schema
+from .tournament import match_outcome, scenario_controllers, tournament_matches, tournament_sides
+from .worker import FAILED_STATUSES, WorkerProcess, run_cell
 
 __all__ = ["Experiment", "ControllerSpec", "Cell", "load_experiment", "experiment_from_parts",
-           "experiment_schema", "plan", "run_batch", "BatchOutcome", "run_cell", "WorkerProcess",
-           "controller_ref", "read_results", "FAILED_STATUSES", "METRICS", "DEFAULT_METRICS"]
+           "experiment_from_doc", "experiment_schema", "plan", "run_batch", "BatchOutcome", "run_cell",
+           "WorkerProcess", "controller_ref", "read_results", "FAILED_STATUSES", "METRICS", "DEFAULT_METRICS",
+           "tournament", "tournament_experiment", "tournament_sides", "tournament_matches", "match_outcome", "scenario_controllers"]

@@ -12,7 +12,8 @@ from typing import Iterable
 import numpy as np
 
 from ..recording import _finite
-from .experiment import Cell, Experiment
+from .experiment import Experiment
+from .plan import Cell
 
 __all__ = ["read_results"]
 

@@ -1,4 +1,5 @@
-"""The batch: run every cell not yet recorded and write the rows as they finish."""
+"""The batch: run every cell not yet recorded and write the rows as they finish; a
+tournament is played the same way."""
 
 from __future__ import annotations
 
@@ -6,23 +7,26 @@ import json
 import os
 import signal
 import sys
+import tempfile
 import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any, Sequence
 
 from ..errors import ConfigError
 from ..recording import _finite
 from .checks import failure_for
 from .engines import _run_dask, _run_local
-from .experiment import FAILED_STATUSES, Cell, Experiment, plan
+from .experiment import Experiment, tournament_experiment
+from .plan import Cell, plan
 from .progress import _Progress
 from .results import _atomic_write, _csv_columns, _finalize, _row, _Writer, read_results
-from .worker import _failed, _prefork
+from .worker import FAILED_STATUSES, _failed, _prefork
 
 DEFAULT_RETRY_CRASHED = 1   # a crashed run is run once more (a worker killed by the system, say)
 
-__all__ = ["BatchOutcome", "run_batch"]
+__all__ = ["BatchOutcome", "run_batch", "tournament"]
 
 
 @dataclass
@@ -155,6 +159,7 @@ def _relpath(path: str) -> str:
 
 def _write_manifest(out: Path, exp: Experiment, cells: list[Cell]) -> None:
     doc = {"name": exp.name, "file": exp.file, "description": exp.description, "mode": exp.mode,
+           "swap": exp.swap, "set": exp.overrides,
            "metrics": exp.metrics, "seeds": exp.seeds, "sweep": exp.sweep,
            "controllers": {n: {"class": s.ref, "params": s.params, "rate": s.rate, "model": s.model_file}
                            for n, s in exp.controllers.items()},
@@ -162,3 +167,37 @@ def _write_manifest(out: Path, exp: Experiment, cells: list[Cell]) -> None:
                           "group": e.group} for e in exp.scenarios],
            "cells": len(cells), "ids": [c.id for c in cells]}
     _atomic_write(out / "experiment.json", (json.dumps(_finite(doc), indent=1) + "\n").encode())
+
+
+def tournament(scenario: str | Path, controllers: dict[str, Any] | None = None, seeds: Sequence[int] = (0,), *,
+               swap: bool = True, overrides: dict[str, Any] | None = None, workers: int = 1,
+               out: str | Path | None = None, time_limit: float | None = None, quiet: bool = True) -> list[dict]:
+    """Play every pair of controllers on a two-sided game scenario, over seeds and both sides,
+    as a ``mode: tournament`` batch (isolated, crash-safe runs; the rows are on disk as they finish).
+
+    Args:
+        scenario: a scenario file with a game and at least two competitors (robots, or
+            teams when robots have ``team``); the first two are the sides.
+        controllers: ``{name: spec}`` with spec ``"module:Class"`` or ``{class, params}``;
+            None takes the distinct controllers of the scenario's robots.
+        seeds: one match per seed (and per side order when ``swap``).
+        overrides: ``--set``-style overrides of every match.
+        workers: worker processes.
+        out: the results directory (default: a temporary one, removed afterwards).
+
+    Returns:
+        The batch rows, one per match in play order: ``a``, ``b`` (controller names; ``a``
+        plays ``a_side``), ``seed``, ``status``, ``a_side``, ``b_side``, ``winner`` (a name or
+        ``"draw"``; absent when the match failed), ``reason``, ``score_a``, ``score_b`` and
+        ``metrics["sim_time"]``.
+
+    Raises:
+        ConfigError: the scenario is no two-sided game, or fewer than two controllers.
+    """
+    exp = tournament_experiment(scenario, controllers, seeds, swap=swap, overrides=overrides,
+                                time_limit=time_limit)
+    if out is not None:
+        return run_batch(exp, out, workers=workers, force=True, quiet=quiet).rows
+    with tempfile.TemporaryDirectory(prefix="arena-tournament-") as tmp:
+        return run_batch(exp, tmp, workers=workers, quiet=quiet).rows
+

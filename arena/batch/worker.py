@@ -28,8 +28,8 @@ from typing import Any, Sequence
 from ..config.scenario import load_scenario
 from ..controller import load_controller
 from ..errors import ConfigError, ControllerError
-from ..game import match_outcome
 from ..sim import Simulation, load
+from .tournament import match_outcome
 
 __all__ = ["FAILED_STATUSES", "run_cell", "run_check", "WorkerProcess", "die_with_parent", "exception_text"]
 
@@ -52,7 +52,7 @@ def run_cell(task: dict) -> dict:
     Returns ``{"row": {...}, "result": RunResult.to_dict(wall_time=False) or None,
     "trajectories": {robot: (N, 4) array} or None}``. A tournament match (``task["match"]``:
     the controllers of the two sides) adds its outcome to the row: ``a_side``, ``b_side``,
-    ``winner``, ``reason``, ``score_a``, ``score_b`` (:func:`arena.game.match_outcome`).
+    ``winner``, ``reason``, ``score_a``, ``score_b`` (:func:`arena.batch.tournament.match_outcome`).
     """
     start = time.perf_counter()
     path = task["scenario_path"]

@@ -7,14 +7,14 @@ import time
 from pathlib import Path
 from typing import Any
 
-from ..batch import Experiment, experiment_from_parts, load_experiment, run_batch
+from ..batch import (FAILED_STATUSES, BatchOutcome, Experiment, experiment_from_parts, load_experiment, run_batch,
+                     tournament_experiment)
 from ..batch.run import DEFAULT_RETRY_CRASHED
 from ..config.scenario import parse_overrides
 from ..config.yamlio import loads
 from ..errors import ConfigError
-from ..game import tournament, tournament_table
-from ..report import write_report
-from ..tables import print_table
+from ..report import tournament_table, write_report
+from ..report import print_table
 from .registry import COMMANDS, Command
 
 __all__ = ["Batch", "Compare", "Tournament"]
@@ -36,7 +36,7 @@ def _engine_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--no-report", action="store_true", help="do not write the report at the end")
 
 
-def _run(exp: Experiment, out: str, args: argparse.Namespace) -> int:
+def _batch(exp: Experiment, out: str, args: argparse.Namespace, quiet_report: bool = False) -> BatchOutcome:
     if args.retry_crashed < 0:
         raise ConfigError("expected a number of retries >= 0", key="--retry-crashed", found=str(args.retry_crashed))
     if args.scheduler and args.engine != "dask":
@@ -44,8 +44,12 @@ def _run(exp: Experiment, out: str, args: argparse.Namespace) -> int:
     outcome = run_batch(exp, out, workers=args.workers, engine=args.engine, scheduler=args.scheduler,
                         resume=args.resume, force=args.force, quiet=args.quiet, retry_crashed=args.retry_crashed)
     if not args.no_report:
-        write_report(out, quiet=args.quiet)
-    return 1 if outcome.failed else 0     # 1 when a run raised, hung or crashed
+        write_report(out, quiet=args.quiet or quiet_report)
+    return outcome
+
+
+def _run(exp: Experiment, out: str, args: argparse.Namespace) -> int:
+    return 1 if _batch(exp, out, args).failed else 0     # 1 when a run raised, hung or crashed
 
 
 @COMMANDS.register("batch")
@@ -100,8 +104,8 @@ def _contestant(text: str) -> tuple[str, Any]:
 @COMMANDS.register("tournament")
 class Tournament(Command):
     help = "every pair of controllers over seeds and both sides; a table"
-    description = ("Play every pair of controllers on a two-sided game scenario over seeds, both starting "
-                   "sides, and print a table.")
+    description = ("Play every pair of controllers on a two-sided game scenario over seeds and both "
+                   "starting sides, as a batch (isolated, crash-safe runs in DIR), and print a table.")
 
     def arguments(self, p: argparse.ArgumentParser) -> None:
         p.add_argument("scenario", help="scenario with a game and two competitors")
@@ -111,18 +115,29 @@ class Tournament(Command):
         p.add_argument("--seeds", type=int, nargs="+", default=[0])
         p.add_argument("--no-swap", action="store_true", help="play each pair on one side order only")
         p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scenario key")
-        p.add_argument("--processes", type=int, default=1)
+        p.add_argument("--time-limit", type=float, default=None, help="wall-clock seconds per match")
         p.add_argument("--matches", action="store_true", help="also print every match")
+        _engine_arguments(p)
 
     def run(self, args: argparse.Namespace) -> int:
         controllers = dict(_contestant(c) for c in args.controller) if args.controller else None
-        rows = tournament(args.scenario, controllers, args.seeds, swap=not args.no_swap,
-                          overrides=parse_overrides(args.set), processes=args.processes)
+        exp = tournament_experiment(args.scenario, controllers, args.seeds, swap=not args.no_swap,
+                                    overrides=parse_overrides(args.set), time_limit=args.time_limit)
+        out = args.out or str(Path("out") / time.strftime(f"{exp.name}-%Y%m%d-%H%M%S"))
+        outcome = _batch(exp, out, args, quiet_report=True)   # the tables below are the output
+        rows = outcome.rows
+        played = [r for r in rows if r["status"] not in FAILED_STATUSES and "winner" in r]
         if args.matches:
             print_table(("a", "b", "seed", "a_side", "winner", "score_a", "score_b", "t", "reason"),
-                        [(r["a"], r["b"], str(r["seed"]), r["a_side"], r["winner"], f"{r['score_a']:g}",
-                          f"{r['score_b']:g}", f"{r['sim_time']:.1f}", r["reason"]) for r in rows])
+                        [(r["a"], r["b"], str(r["seed"]), r.get("a_side", "?"),
+                          r["status"] if r["status"] in FAILED_STATUSES else r.get("winner", "?"),
+                          f"{r.get('score_a', 0.0):g}", f"{r.get('score_b', 0.0):g}",
+                          f"{r['metrics'].get('sim_time') or 0.0:.1f}", str(r.get("reason") or r.get("error") or ""))
+                         for r in rows])
             print()
-        header, table = tournament_table(rows)
+        header, table = tournament_table(played)
         print_table(header, table)
-        return 0
+        if len(played) < len(rows):
+            print(f"{len(rows) - len(played)} matches failed and are left out (see {out}/report.md)")
+        print(f"results: {out}")
+        return 1 if outcome.failed else 0

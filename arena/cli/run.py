@@ -13,7 +13,7 @@ from ..config.yamlio import load_file
 from ..errors import ConfigError
 from ..report import plot_run
 from ..sim import load
-from ..tables import print_table
+from ..report import print_table
 from ..video import VideoRecorder
 from .registry import COMMANDS, Command
 

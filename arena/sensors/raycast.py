@@ -15,7 +15,9 @@ cannot reach: the hits are bit for bit those of testing every primitive.
 Two backends give the same answers (same formulas, same tie-breaking: the lowest
 primitive family, then the lowest index, wins a tie): a compiled grid march (numba, the
 ``fast`` extra, used when installed) and a pure-numpy fallback (rays × primitives, culled
-to the scan's bounding box). ``ARENA_RAYCAST=numpy`` forces the fallback.
+to the scan's bounding box). ``ARENA_RAYCAST=numpy`` forces the fallback. One module on
+purpose, though long: a cohesive kernel whose two backends must stay formula for formula
+the same.
 
 >>> from arena.world import World
 >>> w = World((4.0, 3.0))

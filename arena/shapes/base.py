@@ -29,7 +29,7 @@ import shapely
 from shapely.geometry import Point
 from shapely.geometry import Polygon as ShapelyPolygon
 
-from ..geometry import polygon_rings
+from ..geometry import body_to_world_array, polygon_rings
 
 __all__ = ["Shape", "convex_pieces"]
 
@@ -39,13 +39,6 @@ def convex_pieces(poly: ShapelyPolygon) -> list[list[tuple[float, float]]]:
         return [list(poly.exterior.coords)[:-1]]
     tris = shapely.constrained_delaunay_triangles(poly)
     return [list(t.exterior.coords)[:-1] for t in tris.geoms if t.area > 1e-14]
-
-
-def _transform(points: Any, pose: tuple[float, float, float]) -> np.ndarray:
-    x, y, th = pose
-    c, s = math.cos(th), math.sin(th)
-    pts = np.asarray(points, dtype=float).reshape(-1, 2)
-    return np.column_stack((x + c * pts[:, 0] - s * pts[:, 1], y + s * pts[:, 0] + c * pts[:, 1]))
 
 
 @dataclass(frozen=True)
@@ -183,12 +176,12 @@ class Shape:
         world frame or placed at ``pose``; ``style`` is ``fill``, ``outline`` and ``width``."""
         c = self.circle()
         if c is not None:
-            center = (c[0], c[1]) if pose is None else tuple(_transform([c[:2]], pose)[0])
+            center = (c[0], c[1]) if pose is None else tuple(body_to_world_array(pose, [c[:2]])[0])
             canvas.circle((float(center[0]), float(center[1])), float(c[2]), **style)
             return
         if pose is not None and self.points:
-            canvas.polygon(_transform(self.points, pose), **style)
+            canvas.polygon(body_to_world_array(pose, self.points), **style)
             return
         for ring in polygon_rings(self._polygon):
             pts = np.asarray(ring)[:-1]
-            canvas.polygon(pts if pose is None else _transform(pts, pose), **style)
+            canvas.polygon(pts if pose is None else body_to_world_array(pose, pts), **style)
