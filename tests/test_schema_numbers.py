@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given, strategies as st
 
 from arena import ConfigError
-from arena.batch.experiment import MAX_SEEDS, _Seeds
+from arena.batch.schema import MAX_SEEDS, _Seeds
 from arena.config.schema import INT_LIMIT, Ctx, Number, Vec, quantity
 
 CTX = Ctx(file="w.yaml", path="robots[0].model.shape.radius", line=7)
