@@ -44,7 +44,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
 import arena  # noqa: E402
-from arena.tables import print_table  # noqa: E402
+from arena.report import print_table  # noqa: E402
 from arena.sensors.raycast import RayCaster, raycaster  # noqa: E402
 
 SIZE = 100.0

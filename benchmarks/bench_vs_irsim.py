@@ -223,7 +223,7 @@ def main() -> None:
             ratios = [a / b for a, b in pairs]
             rows.append((key, n, lidar, statistics.median(a for a, _ in pairs), statistics.median(b for _, b in pairs),
                          statistics.median(ratios), min(ratios), max(ratios)))
-    from arena.tables import print_table
+    from arena.report import print_table
     print()
     print_table(("case", "robots", "lidar", "arena RTF", "IR-SIM RTF", "ratio (median of pairs)", "range", "target"),
                 [(key, str(n), "360 x 10 m" if lidar else "-", f"{a:,.2f}", f"{b:,.3f}", f"{r:,.1f}x",
