@@ -160,6 +160,8 @@ class Shape:
     def point_test(self, geometry: ShapelyPolygon) -> Callable[[float, float], bool]:
         """A fast ``contains(x, y)`` that gives the same answer as shapely on ``geometry``
         (this shape's :meth:`geometry`): a bounding-box reject, then shapely."""
+        if geometry.is_empty:
+            return lambda x, y: False
         shapely.prepare(geometry)
         x0, y0, x1, y1 = geometry.bounds
         contains_xy = shapely.contains_xy

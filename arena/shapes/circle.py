@@ -57,6 +57,8 @@ class Circle(Shape):
     def point_test(self, geometry: ShapelyPolygon) -> Callable[[float, float], bool]:
         # The zone is the inscribed polygon: accept inside its inscribed circle and reject
         # outside the circle analytically, so shapely is asked only in the band between them.
+        if geometry.is_empty or len(geometry.exterior.coords) < 4:   # lost to rounding far out
+            return super().point_test(geometry)
         shapely.prepare(geometry)
         x0, y0, x1, y1 = geometry.bounds
         (cx, cy), r = self.center, self.radius
