@@ -21,7 +21,7 @@ import inspect
 import sys
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, NamedTuple
+from typing import Any, Callable, Mapping, NamedTuple
 
 import numpy as np
 
@@ -60,15 +60,16 @@ class Done(NamedTuple):
 class RobotInfo:
     """What a controller may know about its robot at ``reset``.
 
-    ``sensors`` maps sensor name to its validated spec (with ``type``); ``drive`` is the
-    drive's validated parameters (with ``type``); ``rng`` is the controller's own seeded
+    ``sensors`` maps sensor name to its spec, ``drive`` is the drive's spec: read-only
+    mappings of their validated keys, ``type`` among them (``robot.drive["wheel_radius"]``,
+    angles in radians); ``rng`` is the controller's own seeded
     random generator. ``world_map`` is the world's occupancy grid: only planners that the
     book gives the map (wave-front) should use it.
     """
 
     name: str
-    drive: dict[str, Any]
-    sensors: dict[str, dict[str, Any]]
+    drive: Mapping[str, Any]
+    sensors: dict[str, Mapping[str, Any]]
     goal: tuple[float, float] | None
     rng: np.random.Generator
     radius: float

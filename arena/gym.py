@@ -28,7 +28,6 @@ when the game ends by an end condition or the agent's robot finishes (goal, erro
 
 from __future__ import annotations
 
-import copy
 import math
 from pathlib import Path
 from typing import Any, Callable, NamedTuple, Sequence
@@ -37,7 +36,7 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
-from .config.scenario import load_scenario
+from .config.scenario import ScenarioSpec, load_scenario, scenario_from_dict
 from .controller import Twist
 from .draw import hud_lines
 from .errors import ConfigError
@@ -153,7 +152,8 @@ class ArenaEnv(gymnasium.Env):
     """One robot of a scenario as a Gymnasium agent.
 
     Args:
-        scenario: a scenario file (or an already validated config dict).
+        scenario: a scenario file, a loaded :class:`~arena.config.ScenarioSpec`, or a mapping in
+            the form of the files.
         robot: the agent's robot name (default: the first robot). Its scenario controller
             is replaced by the actions; the other robots keep theirs.
         observation: sensor names to observe (default: all the robot's sensors).
@@ -166,22 +166,24 @@ class ArenaEnv(gymnasium.Env):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
 
-    def __init__(self, scenario: str | Path | dict, robot: str | None = None,
+    def __init__(self, scenario: str | Path | ScenarioSpec | dict, robot: str | None = None,
                  observation: Sequence[str] | None = None, action: str = "twist",
                  reward: Callable[[Simulation, Any], float] | None = None, *,
                  control_period: float = 0.1, overrides: dict[str, Any] | None = None,
                  render_mode: str | None = None, render_size: tuple[int, int] = (480, 480)) -> None:
-        if isinstance(scenario, dict):
-            self._cfg = copy.deepcopy(scenario)
+        if isinstance(scenario, ScenarioSpec):
+            self._spec = scenario
+        elif isinstance(scenario, dict):
+            self._spec = scenario_from_dict(scenario, overrides)
         else:
-            self._cfg = load_scenario(scenario, overrides)
-        if not self._cfg["robots"]:
-            raise ConfigError("the scenario has no robot to control", file=self._cfg.get("_file"), key="robots")
-        names = [r["name"] for r in self._cfg["robots"]]
+            self._spec = load_scenario(scenario, overrides)
+        if not self._spec.robots:
+            raise ConfigError("the scenario has no robot to control", file=self._spec.file, key="robots")
+        names = [r.name for r in self._spec.robots]
         self.robot_name = robot if robot is not None else names[0]
         if self.robot_name not in names:
             raise ConfigError(f"no robot named {self.robot_name!r}; the scenario has: {', '.join(names)}",
-                              file=self._cfg.get("_file"), key="robots")
+                              file=self._spec.file, key="robots")
         if action not in ("twist", "wheels"):
             raise ValueError(f"action must be 'twist' or 'wheels', got {action!r}")
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -190,7 +192,7 @@ class ArenaEnv(gymnasium.Env):
         self.reward_fn = reward
         self.render_mode = render_mode
         self.render_size = render_size
-        self.sim = self._new_sim(int(self._cfg["seed"]))
+        self.sim = self._new_sim(int(self._spec.seed))
         self.n_substeps = max(1, int(round(control_period / self.sim.dt)))
         self.control_period = self.n_substeps * self.sim.dt
         agent = self.sim.robot(self.robot_name)
@@ -200,7 +202,7 @@ class ArenaEnv(gymnasium.Env):
         for name in chosen:
             if name not in sensors:
                 raise ConfigError(f"robot {self.robot_name!r} has no sensor named {name!r} "
-                                  f"(it has: {', '.join(sensors) or 'none'})", file=self._cfg.get("_file"))
+                                  f"(it has: {', '.join(sensors) or 'none'})", file=self._spec.file)
             observer = _observer_for(sensors[name].reading)
             if observer is None:
                 raise ValueError(f"sensor {name!r}: reading type {type(sensors[name].reading).__name__} "
@@ -221,7 +223,7 @@ class ArenaEnv(gymnasium.Env):
 
     # construction -----------------------------------------------------------------------------
     def _new_sim(self, seed: int) -> Simulation:
-        sim = Simulation(copy.deepcopy(self._cfg), seed)
+        sim = Simulation(self._spec, seed)
         robot = sim.robot(self.robot_name)
         robot.controller = None  # the agent drives it
         return sim

@@ -14,9 +14,9 @@ from typing import Any
 import numpy as np
 import pymunk
 
+from .config.robot import RobotSpec, SensorSpec
 from .controller import Controller
 from .drives import DRIVES, Drive
-from .geometry import Pose
 from .sensors import SENSORS, Sensor
 from .shapes import Shape
 from .world import COLLISION_ROBOT, World
@@ -35,22 +35,23 @@ except (ImportError, AttributeError):  # pragma: no cover - another pymunk layou
 
 
 class Robot:
-    """One robot in a :class:`~arena.world.World`, built from a validated scenario entry."""
+    """One robot in a :class:`~arena.world.World`, built from its :class:`~arena.config.robot.RobotSpec`."""
 
-    def __init__(self, index: int, entry: dict[str, Any], world: World,
+    def __init__(self, index: int, spec: RobotSpec, world: World,
                  sensor_rngs: list[np.random.Generator]) -> None:
-        model = entry["model"]
+        model = spec.model
         self.index = index
-        self.name: str = entry["name"]
+        self.spec = spec
+        self.name: str = spec.name
         self.model = model
-        self.team: str | None = entry.get("team")
-        self.color: str | None = entry.get("color") or model.get("color")
-        self.goal: tuple[float, float] | None = entry.get("goal")
-        self.start = Pose(*entry["pose"])
+        self.team: str | None = spec.team
+        self.color: str | None = spec.color or model.color
+        self.goal: tuple[float, float] | None = spec.goal
+        self.start = spec.pose
         self.world = world
 
-        mass = model["mass"]
-        outline: Shape = model["shape"]    # in the body frame, convex
+        mass = model.mass
+        outline: Shape = model.shape    # in the body frame, convex
         self.outline = outline
         self.radius, self.inner_radius = outline.bounding_radius, outline.inscribed_radius
         moment = outline.moment(mass)
@@ -58,7 +59,7 @@ class Robot:
         self.body.position = (self.start.x, self.start.y)
         self.body.angle = self.start.theta
         (self.shape,) = outline.pymunk_shapes(self.body)
-        self.shape.friction = model["friction"]
+        self.shape.friction = model.friction
         self.shape.collision_type = COLLISION_ROBOT
         # A robot's own group keeps its ray casts off its own shape (DESIGN §7).
         self.shape.filter = pymunk.ShapeFilter(group=index + 1)
@@ -66,7 +67,7 @@ class Robot:
         self.control_body.position = self.body.position
         pivot = pymunk.PivotJoint(self.control_body, self.body, (0, 0), (0, 0))
         gear = pymunk.GearJoint(self.control_body, self.body, 0.0, 1.0)
-        for joint, limit in ((pivot, mass * model["max_accel"]), (gear, moment * model["max_angular_accel"])):
+        for joint, limit in ((pivot, mass * model.max_accel), (gear, moment * model.max_angular_accel)):
             joint.max_bias = 0.0  # velocity coupling only: the control body's position is irrelevant
             joint.max_force = limit
         world.space.add(self.body, self.shape, self.control_body, pivot, gear)
@@ -75,11 +76,10 @@ class Robot:
         self._pose_cache: tuple[float, float, float] | None = None
         world.shape_owner[self.shape] = ("robot", self.name)
 
-        drive_cfg = model["drive"]
-        self.drive: Drive = DRIVES.get(drive_cfg["type"])(drive_cfg)
+        self.drive: Drive = DRIVES.get(model.drive.type)(model.drive)
         self.sensors: list[Sensor] = [
-            SENSORS.get(spec["type"])(spec["name"], spec, rng)
-            for spec, rng in zip(model["sensors"], sensor_rngs)
+            SENSORS.get(sensor.type)(sensor.name, sensor.params, rng)
+            for sensor, rng in zip(model.sensors, sensor_rngs)
         ]
         self.controller: Controller | None = None
         self.controller_period = 1
@@ -135,5 +135,6 @@ class Robot:
         self.path_length += math.hypot(x - self._last_xy[0], y - self._last_xy[1])
         self._last_xy = (x, y)
 
-    def sensor_specs(self) -> dict[str, dict[str, Any]]:
-        return {s.name: dict(s.params, type=s.type_name) for s in self.sensors}
+    def sensor_specs(self) -> dict[str, SensorSpec]:
+        """Sensor name -> its spec (a read-only mapping of its keys, ``type`` among them)."""
+        return {s.name: s for s in self.model.sensors}

@@ -27,8 +27,8 @@ from typing import Any, Callable
 import numpy as np
 
 from .config.registry import SECTIONS
-from .config.scenario import load_scenario, load_scenario_text
-from .config.schema import Ctx
+from .config.robot import ControllerRef
+from .config.scenario import ScenarioSpec, load_scenario, load_scenario_text, scenario_from_dict
 from .controller import STATUSES, Controller, Done, FunctionController, Observation, RobotInfo, load_controller
 from .errors import ControllerError
 from .recording import RobotResult, RunResult, SensorLog, Trajectory
@@ -50,16 +50,17 @@ class Simulation:
     bit-identical across repeats and processes.
     """
 
-    def __init__(self, cfg: dict[str, Any], seed: int | None = None) -> None:
-        self.cfg = cfg
-        self.file: str | None = cfg.get("_file")
-        self.name: str = cfg["name"]
-        self.seed = int(cfg["seed"] if seed is None else seed)
-        self.dt: float = cfg["dt"]
-        self.max_time: float = cfg["max_time"]
-        self.goal_tolerance: float = cfg["goal_tolerance"]
-        ctx = Ctx(file=self.file)
-        self.world = World.from_config(cfg["world"], ctx.child("world", {}))
+    def __init__(self, scenario: ScenarioSpec | dict[str, Any], seed: int | None = None) -> None:
+        if not isinstance(scenario, ScenarioSpec):   # a mapping in the form of the files
+            scenario = scenario_from_dict(scenario)
+        self.scenario = scenario
+        self.file: str | None = scenario.source.file
+        self.name: str = scenario.name
+        self.seed = int(scenario.seed if seed is None else seed)
+        self.dt: float = scenario.dt
+        self.max_time: float = scenario.max_time
+        self.goal_tolerance: float = scenario.goal_tolerance
+        self.world = World.from_spec(scenario.world)
         self.t = 0.0
         self.steps = 0
         self.events: list[dict[str, Any]] = []
@@ -72,39 +73,34 @@ class Simulation:
         self.wall_time = 0.0
         self.teleop: dict[str, Any] = {}   # robot name -> command overriding its controller (live view)
 
-        robot_seeds = np.random.SeedSequence(self.seed).spawn(len(cfg["robots"]))
+        robot_seeds = np.random.SeedSequence(self.seed).spawn(len(scenario.robots))
         self.robots: list[Robot] = []
-        lines = cfg.get("_lines") or []
-        for i, (entry, seq) in enumerate(zip(cfg["robots"], robot_seeds)):
-            n_sensors = len(entry["model"]["sensors"])
+        for i, (spec, seq) in enumerate(zip(scenario.robots, robot_seeds)):
+            n_sensors = len(spec.model.sensors)
             streams = seq.spawn(n_sensors + 2)
-            where = Ctx(file=self.file, path=f"robots[{i}].pose", line=lines[i] if i < len(lines) else None)
-            self._check_placement(entry, where)
-            robot = Robot(i, entry, self.world, [np.random.default_rng(s) for s in streams[:n_sensors]])
+            robot = Robot(i, spec, self.world, [np.random.default_rng(s) for s in streams[:n_sensors]])
             robot.drive.rng = np.random.default_rng(streams[n_sensors + 1])
             self.robots.append(robot)
-            self._setup_controller(robot, entry, np.random.default_rng(streams[n_sensors]), i, lines)
+            self._setup_controller(robot, spec.controller, np.random.default_rng(streams[n_sensors]))
         self.robot_by_name = {r.name: r for r in self.robots}
         self.substeps = self._physics_substeps()
         self.world.space.on_collision(COLLISION_ROBOT, None, begin=self._on_robot_contact)
-        record = cfg["record"]
-        every = max(1, int(round(1.0 / (record["rate"] * self.dt))))
+        record = scenario.record
+        every = max(1, int(round(1.0 / (record.rate * self.dt))))
         # drive state (steer, pod/axle angles, slip) rides along as extra trajectory columns
-        self.trajectories = {r.name: Trajectory(record["max_points"], every, 4 + len(r.drive.state_columns))
+        self.trajectories = {r.name: Trajectory(record.max_points, every, 4 + len(r.drive.state_columns))
                              for r in self.robots}
         self._zones_in: dict[str, frozenset[str]] = {r.name: frozenset(self.world.zones_at(*r.pose[:2]))
                                                      for r in self.robots}
         #: what each registered scenario section present in the file built (``"game"``: the
         #: match's :class:`arena.game.Game`); sections observe the run through the hooks below
-        self.sections: dict[str, Any] = {}
-        for name in SECTIONS.names():
-            if cfg.get(name) is not None:
-                self.sections[name] = SECTIONS.get(name)(cfg[name], self)
+        self.sections: dict[str, Any] = {name: SECTIONS.get(name)(section, self)
+                                         for name, section in scenario.sections.items()}
         for robot in self.robots:
             for sensor in robot.sensors:
                 sensor.attach(robot, self.dt)
         # record: {sensors: true} keeps every reading as it is sampled (sensors.md)
-        self.sensor_log: SensorLog | None = SensorLog() if cfg["record"].get("sensors") else None
+        self.sensor_log: SensorLog | None = SensorLog() if record.sensors else None
         #: what the sensors see each step (arena.sensors.frame), refreshed after every physics step
         self.frame = SensingFrame(self.world, self.robots)
         self.frame.update(self.t, self.steps, [robot.read_pose() for robot in self.robots])
@@ -120,20 +116,6 @@ class Simulation:
                 robot.time_to_goal = 0.0
 
     # construction helpers -------------------------------------------------------------------
-    def _check_placement(self, entry: dict[str, Any], where: Ctx) -> None:
-        x, y, _ = entry["pose"]
-        radius = entry["model"]["shape"].bounding_radius
-        w, h = self.world.size
-        if not (0.0 <= x <= w and 0.0 <= y <= h):
-            raise where.error(f"robot {entry['name']!r} is outside the world (size {w:g} x {h:g})",
-                              [x, y])
-        if not self.world.is_free(x, y, radius):
-            raise where.error(f"robot {entry['name']!r} (radius {radius:g}) overlaps an obstacle or the border",
-                              [x, y])
-        for other in self.robots:
-            if math.hypot(other.start.x - x, other.start.y - y) < other.radius + radius:
-                raise where.error(f"robot {entry['name']!r} overlaps robot {other.name!r}", [x, y])
-
     def _physics_substeps(self) -> int:
         """Physics sub-steps per step, so no robot moves more than half its inscribed radius
         per ``space.step``: pymunk has no continuous collision detection, and a robot that
@@ -149,21 +131,14 @@ class Simulation:
                 n = max(n, math.ceil(speed * self.dt / (0.5 * inner) - 1e-9))
         return n
 
-    def _setup_controller(self, robot: Robot, entry: dict[str, Any], rng: np.random.Generator, i: int,
-                          lines: list) -> None:
-        spec = entry.get("controller")
-        if spec is None:
+    def _setup_controller(self, robot: Robot, ref: ControllerRef | None, rng: np.random.Generator) -> None:
+        if ref is None:
             return
-        if isinstance(spec, str):
-            spec = {"class": spec, "params": {}, "rate": None}
-        base = Path(self.file).parent if self.file and not self.file.startswith("<") else Path.cwd()
-        lines = self.cfg.get("_controller_lines") or lines
-        where = Ctx(file=self.file, path=f"robots[{i}].controller", line=lines[i] if i < len(lines) else None)
         try:
-            controller = load_controller(spec["class"], spec["params"], base_dir=base)
-            self.attach_controller(robot, controller, rate=spec.get("rate"), rng=rng)
+            controller = load_controller(ref.ref, dict(ref.params), base_dir=self.scenario.base_dir)
+            self.attach_controller(robot, controller, rate=ref.rate, rng=rng)
         except ControllerError as exc:
-            raise where.error(str(exc)) from None
+            raise ref.source.error(str(exc)) from None
 
     def attach_controller(self, robot: Robot, controller: Controller, rate: float | None = None,
                           rng: np.random.Generator | None = None) -> None:
@@ -173,7 +148,7 @@ class Simulation:
         rate = rate if rate is not None else controller.rate
         robot.controller_period = 1 if rate is None else max(1, int(round(1.0 / (rate * self.dt))))
         info = RobotInfo(
-            name=robot.name, drive=dict(robot.model["drive"]), sensors=robot.sensor_specs(),
+            name=robot.name, drive=robot.model.drive, sensors=robot.sensor_specs(),
             goal=robot.goal, rng=controller.rng, radius=robot.radius, dt=self.dt, start=robot.start,
             world_map=self.world.occupancy, world_size=self.world.size)
         robot.controller = controller

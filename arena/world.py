@@ -5,11 +5,10 @@ geometry (``obstacle_geometry``, ``free_geometry``) and as an occupancy grid
 (``occupancy()``). Ray casters use ``static_segments`` and ``static_circles``, which
 are computed once per world.
 
->>> from arena.config.scenario import world_schema
->>> from arena.config.schema import Ctx
->>> cfg = world_schema().check({"size": [4.0, 3.0], "obstacles": [
+>>> from arena.config import Ctx, world_schema
+>>> spec = world_schema().check({"size": [4.0, 3.0], "obstacles": [
 ...     {"type": "circle", "center": [2.0, 1.5], "radius": 0.5}]}, Ctx())
->>> w = World.from_config(cfg)
+>>> w = World.from_spec(spec)
 >>> w.is_free(0.5, 0.5), w.is_free(2.0, 1.5), w.is_free(5.0, 1.0)
 (True, False, False)
 """
@@ -27,9 +26,9 @@ import shapely
 from shapely import affinity
 from shapely.geometry import Polygon, box
 
-from .config.maps import load_bitmap_map
+from .config.defaults import DEFAULTS
 from .config.registry import SHAPES
-from .config.schema import Ctx
+from .config.world import ObstacleSpec, WorldSpec, ZoneSpec, obstacle_union
 from .grid import OccupancyGrid, grid_boundary_segments, grid_rectangles
 from .shapes import Shape
 
@@ -49,13 +48,13 @@ class Movable:
     tag: str | None
     body: pymunk.Body
     shapes: list[pymunk.Shape]
-    spec: dict[str, Any]
+    spec: ObstacleSpec
     local_polygon: Polygon  # in the body frame
 
     @property
     def shape(self) -> Shape:
         """The object's shape where it started (the world frame)."""
-        return shape_of(self.spec)
+        return self.spec.shape
 
     def polygon(self) -> Polygon:
         x, y = self.body.position
@@ -90,15 +89,19 @@ class Zone:
         return bool(shapely.contains_xy(self.geometry, x, y))
 
 
-def shape_of(spec: dict[str, Any]) -> Shape:
-    """The shape of an obstacle or zone spec: its validated ``shape``, or one built from its
-    ``type`` and keys (a spec written by hand)."""
-    shape = spec.get("shape")
-    return shape if shape is not None else SHAPES.get(spec["type"]).from_config(spec)
+def obstacle_of(spec: ObstacleSpec | dict[str, Any], name: str | None = None) -> ObstacleSpec:
+    """An obstacle spec, or one made of a mapping written by hand (``type`` and shape keys,
+    angles in radians, the obstacle's keys optional)."""
+    if isinstance(spec, ObstacleSpec):
+        return spec
+    return ObstacleSpec(shape=SHAPES.get(spec["type"]).from_config(spec), name=name or spec.get("name") or "",
+                        tag=spec.get("tag"), friction=spec.get("friction", DEFAULTS["obstacle_friction"]),
+                        movable=spec.get("movable", False), mass=spec.get("mass", DEFAULTS["movable_mass"]),
+                        floor_friction=spec.get("floor_friction", DEFAULTS["movable_floor_friction"]))
 
 
 class World:
-    """The simulated world built from a validated ``world`` config."""
+    """The simulated world, built from a :class:`~arena.config.world.WorldSpec`."""
 
     def __init__(self, size: tuple[float, float], *, border: bool = True, border_thickness: float = 1.0) -> None:
         self.size = (float(size[0]), float(size[1]))
@@ -122,19 +125,17 @@ class World:
 
     # construction -----------------------------------------------------------------------------
     @classmethod
-    def from_config(cls, cfg: dict[str, Any], ctx: Ctx | None = None) -> "World":
-        ctx = ctx or Ctx()
-        world = cls(cfg["size"], border=cfg["border"], border_thickness=cfg["border_thickness"])
-        if cfg.get("map") is not None:
-            world.add_bitmap(load_bitmap_map(cfg["map"], ctx.child("map", {})))
-        for i, spec in enumerate(cfg["obstacles"]):
-            if spec.get("movable"):
-                world.add_movable(spec, name=spec.get("name") or f"object{len(world.movables)}")
+    def from_spec(cls, spec: WorldSpec) -> "World":
+        world = cls(spec.size, border=spec.border, border_thickness=spec.border_thickness)
+        if spec.map is not None:
+            world.add_bitmap(spec.map.grid)
+        for obstacle in spec.obstacles:
+            if obstacle.movable:
+                world.add_movable(obstacle, name=obstacle.name)
             else:
-                world.add_static(spec, name=spec.get("name") or f"obstacle{i}")
-        for spec in cfg["zones"]:
-            shape = shape_of(spec)
-            world.zones.append(Zone(spec["name"], spec.get("tag"), shape.geometry(), shape))
+                world.add_static(obstacle, name=obstacle.name)
+        for zone in spec.zones:
+            world.add_zone(zone)
         return world
 
     def _static_shape(self, shape: pymunk.Shape, kind: str, name: str, friction: float = 0.7) -> None:
@@ -154,10 +155,15 @@ class World:
             self._static_shape(pymunk.Poly(self.space.static_body, verts, radius=0.0), "wall", name)
         self._segments.append(np.array([[0, 0, w, 0], [w, 0, w, h], [w, h, 0, h], [0, h, 0, 0]], dtype=float))
 
-    def add_static(self, spec: dict[str, Any], name: str) -> None:
-        """Add a static obstacle from its validated spec (its ``shape`` and ``friction``)."""
-        shape = shape_of(spec)
-        friction = spec.get("friction", 0.7)
+    def add_zone(self, spec: ZoneSpec) -> Zone:
+        zone = Zone(spec.name, spec.tag, spec.shape.geometry(), spec.shape)
+        self.zones.append(zone)
+        return zone
+
+    def add_static(self, spec: ObstacleSpec | dict[str, Any], name: str) -> None:
+        """Add a static obstacle (its ``shape`` and ``friction``)."""
+        spec = obstacle_of(spec, name)
+        shape, friction = spec.shape, spec.friction
         self.static_shapes.append(shape)
         for piece in shape.pymunk_shapes(self.space.static_body):
             self._static_shape(piece, "obstacle", name, friction)
@@ -183,10 +189,10 @@ class World:
         self._segments_array = None
         self._bitmap_rects = rects
 
-    def add_movable(self, spec: dict[str, Any], name: str) -> Movable:
+    def add_movable(self, spec: ObstacleSpec | dict[str, Any], name: str) -> Movable:
         """Add a pushable object: a dynamic body held by floor friction (pymunk's tank pattern)."""
-        mass = spec["mass"]
-        shape = shape_of(spec)
+        spec = obstacle_of(spec, name)
+        mass, shape = spec.mass, spec.shape
         (cx, cy), local = shape.centred()
         moment = local.moment(mass)
         body = pymunk.Body(mass, moment)
@@ -195,18 +201,18 @@ class World:
         shapes = local.pymunk_shapes(body)
         self.space.add(body)
         for piece in shapes:
-            piece.friction = spec.get("friction", 0.7)
+            piece.friction = spec.friction
             piece.collision_type = COLLISION_MOVABLE
             self.space.add(piece)
             self.shape_owner[piece] = ("movable", name)
-        mu_force = spec["floor_friction"] * mass * GRAVITY
+        mu_force = spec.floor_friction * mass * GRAVITY
         radius = math.sqrt(moment / mass) if mass > 0 else 0.0
         for joint in (pymunk.PivotJoint(self.space.static_body, body, (0, 0), (0, 0)),
                       pymunk.GearJoint(self.space.static_body, body, 0.0, 1.0)):
             joint.max_bias = 0.0
             joint.max_force = mu_force if isinstance(joint, pymunk.PivotJoint) else mu_force * radius
             self.space.add(joint)
-        movable = Movable(name, spec.get("tag"), body, shapes, spec, local_poly)
+        movable = Movable(name, spec.tag, body, shapes, spec, local_poly)
         self.movables.append(movable)
         return movable
 
@@ -225,13 +231,9 @@ class World:
 
     @cached_property
     def obstacle_geometry(self):
-        """Shapely union of every static obstacle, the bitmap's occupied cells included."""
-        parts = list(self.static_polygons)
-        if self.bitmap is not None:
-            res, (ox, oy) = self.bitmap.resolution, self.bitmap.origin
-            parts.extend(box(ox + a * res, oy + b * res, ox + c * res, oy + d * res)
-                         for a, b, c, d in self._bitmap_rects.tolist())
-        return shapely.union_all(parts) if parts else Polygon()
+        """Shapely union of every static obstacle, the bitmap's occupied cells included (the
+        same as :attr:`~arena.config.world.WorldSpec.obstacle_geometry` of its spec)."""
+        return obstacle_union(self.static_polygons, self.bitmap)
 
     @cached_property
     def free_geometry(self):

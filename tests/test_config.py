@@ -43,31 +43,32 @@ def load_error(write_yaml, text: str, name: str = "s.yaml", **kwargs) -> ConfigE
 # defaults, units, includes, overrides ---------------------------------------------------------
 
 def test_defaults_fill_in():
-    cfg = load_scenario_text(scenario(ROBOT))
+    spec = load_scenario_text(scenario(ROBOT))
     for key in ("seed", "dt", "max_time", "goal_tolerance"):
-        assert cfg[key] == DEFAULTS[key]
-    assert cfg["world"]["border"] is True and cfg["world"]["obstacles"] == []
-    assert cfg["robots"][0]["model"]["mass"] == DEFAULTS["robot_mass"]
-    assert cfg["robots"][0]["model"]["drive"]["max_wheel_speed"] == 20.0
-    assert cfg["name"] == "scenario"
+        assert getattr(spec, key) == DEFAULTS[key]
+    assert spec.world.border is True and spec.world.obstacles == ()
+    assert spec.robots[0].model.mass == DEFAULTS["robot_mass"]
+    assert spec.robots[0].model.drive["max_wheel_speed"] == 20.0
+    assert spec.name == "scenario"
 
 
 def test_name_defaults_to_file_stem_and_robot_names_number(write_yaml):
     robots = ROBOT.replace("name: r1\n    ", "") + ROBOT.replace("name: r1\n    ", "").replace("[1, 1, 0]", "[3, 2, 0]")
-    cfg = load_scenario(write_yaml("comb-7.yaml", scenario(robots)))
-    assert cfg["name"] == "comb-7"
-    assert [r["name"] for r in cfg["robots"]] == ["r1", "r2"]
-    assert [r["model"]["sensors"][0]["name"] for r in cfg["robots"]] == ["pose", "pose"]
+    spec = load_scenario(write_yaml("comb-7.yaml", scenario(robots)))
+    assert spec.name == "comb-7"
+    assert [r.name for r in spec.robots] == ["r1", "r2"]
+    assert [r.model.sensors[0].name for r in spec.robots] == ["pose", "pose"]
 
 
 def test_deg_keys_become_radians_without_suffix():
     text = scenario(ROBOT.replace("[1, 1, 0]", "[1, 1, 90]"),
                     world="world: {size: [4, 3], obstacles: "
                           "[{type: rect, center: [3, 2], size: [0.2, 0.4], heading_deg: 45}]}")
-    cfg = load_scenario_text(text)
-    assert cfg["robots"][0]["pose"] == (1.0, 1.0, pytest.approx(math.pi / 2))
-    obstacle = cfg["world"]["obstacles"][0]
-    assert "heading_deg" not in obstacle and obstacle["heading"] == pytest.approx(math.pi / 4)
+    spec = load_scenario_text(text)
+    assert spec.robots[0].pose == (1.0, 1.0, pytest.approx(math.pi / 2))
+    obstacle = spec.world.obstacles[0]
+    assert obstacle.shape.heading == pytest.approx(math.pi / 4)
+    assert obstacle.to_dict()["heading_deg"] == pytest.approx(45.0)    # written back in degrees
 
 
 def test_includes_resolve_relative_to_the_including_file(write_yaml, write_png, tmp_path, monkeypatch):
@@ -86,15 +87,15 @@ def test_includes_resolve_relative_to_the_including_file(write_yaml, write_png, 
     sim = arena.load(path)
     assert sim.world.size == (2.0, 1.0)
     assert sim.world.bitmap is not None and sim.world.bitmap.cells.tolist() == [[True, False, False, False]] * 2
-    assert sim.robots[0].model["name"] == "bot"
+    assert sim.robots[0].model.name == "bot"
     assert sim.robots[0].drive.r == 0.05
 
 
 def test_world_include_may_name_a_scenario_file(write_yaml):
     """A scenario can reuse another scenario's world (``world: other-scenario.yaml``)."""
     write_yaml("a.yaml", scenario(ROBOT, world="world: {size: [7, 5]}"))
-    cfg = load_scenario(write_yaml("b.yaml", "world: a.yaml\n"))
-    assert cfg["world"]["size"] == (7.0, 5.0) and cfg["robots"] == []
+    spec = load_scenario(write_yaml("b.yaml", "world: a.yaml\n"))
+    assert spec.world.size == (7.0, 5.0) and spec.robots == ()
 
 
 def test_set_overrides(write_yaml):
@@ -104,18 +105,18 @@ def test_set_overrides(write_yaml):
     overrides = dict(parse_override(s) for s in
                      ["robots[0].pose=[2, 1.5, 180]", "robots.r2.goal=[0.5, 0.5]", "max_time=12",
                       "world.obstacles=[{type: circle, center: [3.5, 0.5], radius: 0.2}]"])
-    cfg = load_scenario(path, overrides)
-    assert cfg["robots"][0]["pose"] == (2.0, 1.5, pytest.approx(math.pi))
-    assert cfg["robots"][1]["goal"] == (0.5, 0.5) and cfg["robots"][0]["goal"] is None
-    assert cfg["max_time"] == 12.0
-    assert cfg["world"]["obstacles"][0]["radius"] == 0.2
+    spec = load_scenario(path, overrides)
+    assert spec.robots[0].pose == (2.0, 1.5, pytest.approx(math.pi))
+    assert spec.robots[1].goal == (0.5, 0.5) and spec.robots[0].goal is None
+    assert spec.max_time == 12.0
+    assert spec.world.obstacles[0].shape.radius == 0.2
     sim = arena.load(path, overrides={"robots[-1].pose": "[3, 1, 0]"})
     assert sim.robots[1].start == (3.0, 1.0, 0.0)
 
 
 def test_set_override_of_an_unset_nested_key(write_yaml):
-    cfg = load_scenario(write_yaml("s.yaml", scenario(ROBOT)), {"record.rate": 5})
-    assert cfg["record"]["rate"] == 5.0 and cfg["record"]["max_points"] == DEFAULTS["record_max_points"]
+    spec = load_scenario(write_yaml("s.yaml", scenario(ROBOT)), {"record.rate": 5})
+    assert spec.record.rate == 5.0 and spec.record.max_points == DEFAULTS["record_max_points"]
 
 
 # bad input: one test per class ----------------------------------------------------------------

@@ -60,7 +60,7 @@ def test_open_fields_have_convex_separated_obstacles():
     from shapely.geometry import Polygon
     for seed in range(1, GEN.N_OPEN + 1):
         sim = arena.load(NAV / f"open_{seed:02d}.yaml")
-        polys = [Polygon(o["points"]) for o in sim.cfg["world"]["obstacles"]]
+        polys = [Polygon(o.shape.points) for o in sim.scenario.world.obstacles]
         assert len(polys) >= 4
         for i, p in enumerate(polys):
             assert p.convex_hull.area - p.area < 1e-9

@@ -365,7 +365,7 @@ def test_bodies_place_every_outline_as_one_body_alone_would():
     poses += [tuple(float(v) for v in (*rng.uniform(0, 15, 2), rng.uniform(-9, 9))) for _ in robots]
     dyn = Bodies(world.movables, robots).geometry(poses)
     segs, circs = [], []
-    outlines = [(m.spec["radius"], None) if m.spec["type"] == "circle" else
+    outlines = [(m.shape.circle()[2], None) if m.shape.circle() is not None else
                 (None, np.asarray(m.local_polygon.exterior.coords)) for m in world.movables]
     for r in robots:
         v = [tuple(p) for p in getattr(r.shape, "get_vertices", lambda: [])()]

@@ -69,5 +69,5 @@ def test_shipped_robot_models_load(repo):
     for name, types in expect.items():
         path = repo / "robots" / name
         model = robot_model_schema().check(yaml.safe_load(path.read_text()), Ctx(file=str(path)))
-        assert types <= {s["type"] for s in model["sensors"]}, name
-        assert "pose" in {s["name"] for s in model["sensors"]}
+        assert types <= {s["type"] for s in model.sensors}, name
+        assert "pose" in {s["name"] for s in model.sensors}

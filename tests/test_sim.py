@@ -358,3 +358,27 @@ def test_trajectory_is_sampled_at_the_record_rate(diff_model):
     assert traj.shape == (21, 4)
     assert traj[:, 0] == pytest.approx(np.arange(21) * 0.1)
     assert traj[-1, 1] == pytest.approx(2.0, abs=0.01)
+
+
+def test_hooks_report_contacts_and_finished_robots_as_events_do():
+    """on_contact sees every contact that the `collision` events report, in order; on_robot_finished
+    sees each robot once, when its status is set; on_step runs after every step."""
+    sim = arena.load_text("""
+max_time: 6
+world: {size: [4, 2], obstacles: [{type: rect, center: [3, 1], size: [0.2, 2], name: wall}]}
+robots:
+  - {name: r1, pose: [1, 1, 0], goal: [3.6, 1], controller: {class: "controllers.basic_motion:Constant", params: {v: 0.5}},
+     model: {shape: {type: circle, radius: 0.1}, drive: {type: differential, wheel_radius: 0.05, axle_half_length: 0.1}}}
+  - {name: r2, pose: [1, 0.4, 0],
+     model: {shape: {type: circle, radius: 0.1}, drive: {type: differential, wheel_radius: 0.05, axle_half_length: 0.1}}}
+""")
+    contacts, finished, steps = [], [], []
+    sim.on_contact(lambda s, robot, kind, name: contacts.append((round(s.t, 9), robot.name, kind, name)))
+    sim.on_robot_finished(lambda s, robot: finished.append((robot.name, robot.status)))
+    sim.on_step(lambda s: steps.append(s.steps))
+    result = sim.run()
+    events = [e for e in result.events if e["type"] == "collision"]
+    assert contacts and [c[1:] for c in contacts] == [(e["robot"], e["with_kind"], e["with_name"]) for e in events]
+    assert all(c[2:] == ("obstacle", "wall") for c in contacts)
+    assert finished == [("r1", "timeout"), ("r2", "timeout")]
+    assert steps == list(range(1, result.steps + 1))

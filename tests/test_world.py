@@ -26,7 +26,7 @@ POLYGON_WORLD = {
 
 
 def _world(doc, file="<test>") -> World:
-    return World.from_config(world_schema().check(doc, Ctx(file=file, path="world")), Ctx(file=file))
+    return World.from_spec(world_schema().check(doc, Ctx(file=file, path="world")))
 
 
 def _static_hit(world: World, x: float, y: float) -> bool:

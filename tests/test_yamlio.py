@@ -223,7 +223,7 @@ def test_merge_key_in_a_scenario(tmp_path):
         load_scenario(path)
     path.write_text(SCENARIO.replace("world: {size: [4, 3]}", "world: {<<: {size: [4, 3], border: true}, "
                                                               "border: false}"))
-    assert load_scenario(path)["world"]["border"] is False
+    assert load_scenario(path).world.border is False
 
 
 def test_duplicate_keys_and_unhashable_keys():

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Iterable, Sequence
 
-from ..config.scenario import load_scenario
+from ..config.scenario import ScenarioSpec, load_scenario
 from ..config.schema import Ctx, Number
 from ..config.yamlio import load_file
 from ..controller import Controller
@@ -236,12 +236,12 @@ def _build(doc: dict, where: str, default_name: str) -> Experiment:
                 if not cfg["set"]:
                     raise
                 raise ctx.child("set", doc).error(f"does not fit {path}: {exc}") from None
-            if not scfg["robots"]:
+            if not scfg.robots:
                 raise sub.error(f"scenario {path} has no robots for the controllers to drive")
             rel = os.path.relpath(path, base)
             fixed = {**_name_params(from_name, path.stem, sub), **params}
             sides = _tournament_sides(scfg, path, sub) if cfg["mode"] == "tournament" else None
-            entries.append(ScenarioEntry(path, Path(rel).as_posix(), scfg["name"], len(scfg["robots"]), fixed,
+            entries.append(ScenarioEntry(path, Path(rel).as_posix(), scfg.name, len(scfg.robots), fixed,
                                          group, sides))
     names = [e.name for e in entries]
     for e in entries:   # two files of the same scenario name: tell them apart by their paths
@@ -304,7 +304,7 @@ def _fixed(cfg: dict) -> dict[str, Any]:
     return out
 
 
-def _tournament_sides(scfg: dict, path: Path, ctx: Ctx) -> list[list[int]]:
+def _tournament_sides(scfg: ScenarioSpec, path: Path, ctx: Ctx) -> list[list[int]]:
     """The two sides of a tournament scenario, or an error at ``ctx``."""
     try:
         return tournament_sides(scfg)

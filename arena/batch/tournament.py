@@ -12,7 +12,7 @@ import itertools
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Sequence
 
-from ..config.scenario import load_scenario
+from ..config.scenario import ScenarioSpec, load_scenario
 from ..errors import ConfigError
 from ..game import competitor_map
 
@@ -23,27 +23,28 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = ["tournament_sides", "tournament_matches", "match_outcome", "scenario_controllers"]
 
 
-def _sides(cfg: dict[str, Any]) -> dict[str, list[int]]:
+def _sides(scenario: ScenarioSpec) -> dict[str, list[int]]:
     """Competitor name -> indices of its robots, in file order (as the game scores them)."""
-    scoring = (cfg.get("game") or {}).get("scoring", "auto")
-    of = competitor_map([(r["name"], r.get("team")) for r in cfg["robots"]], scoring)
+    game = scenario.sections.get("game")
+    scoring = game.scoring if game is not None else "auto"
+    of = competitor_map([(r.name, r.team) for r in scenario.robots], scoring)
     out: dict[str, list[int]] = {}
-    for i, r in enumerate(cfg["robots"]):
-        out.setdefault(of[r["name"]], []).append(i)
+    for i, r in enumerate(scenario.robots):
+        out.setdefault(of[r.name], []).append(i)
     return out
 
 
-def tournament_sides(cfg: dict[str, Any], file: str | None = None) -> list[list[int]]:
+def tournament_sides(scenario: ScenarioSpec, file: str | None = None) -> list[list[int]]:
     """The robot indices of a tournament's two sides: its first two competitors.
 
     Raises:
         ConfigError: the scenario has no game (nothing decides a match) or fewer than two
             competitors (robots, or teams).
     """
-    if cfg.get("game") is None:
+    if scenario.sections.get("game") is None:
         raise ConfigError("the scenario has no game section: a tournament needs a winner", file=file,
                           key="game")
-    sides = _sides(cfg)
+    sides = _sides(scenario)
     if len(sides) < 2:
         raise ConfigError("a tournament needs a scenario with two competitors (robots or teams); "
                           f"it has {len(sides)}: {', '.join(sides) or 'none'}", file=file, key="robots")
@@ -70,7 +71,7 @@ def match_outcome(sim: "Simulation", result: "RunResult", names: Sequence[str]) 
     """A finished match as a tournament row: ``a``, ``b`` (``names``, on the first and second
     side), ``a_side``, ``b_side``, ``winner`` (a name or ``"draw"``), ``reason``, ``score_a``,
     ``score_b``, ``sim_time``."""
-    sides = list(_sides(sim.cfg))
+    sides = list(_sides(sim.scenario))
     game = sim.sections.get("game")
     winner_side = game.winner if game is not None else None
     winner = names[sides.index(winner_side)] if winner_side in sides[:2] else "draw"
@@ -84,13 +85,13 @@ def match_outcome(sim: "Simulation", result: "RunResult", names: Sequence[str]) 
 
 def scenario_controllers(scenario: str | Path) -> dict[str, Any]:
     """The distinct controllers of a scenario's robots, named by class (``{name: spec}``)."""
-    cfg = load_scenario(scenario)
     out: dict[str, Any] = {}
-    for r in cfg["robots"]:
-        spec = r.get("controller")
-        if spec is None:
+    for r in load_scenario(scenario).robots:
+        if r.controller is None:
             continue
-        spec = {"class": spec, "params": {}} if isinstance(spec, str) else {k: v for k, v in spec.items() if v is not None}
+        spec: dict[str, Any] = {"class": r.controller.ref, "params": dict(r.controller.params)}
+        if r.controller.rate is not None:
+            spec["rate"] = r.controller.rate
         if spec in out.values():
             continue
         name = spec["class"].rpartition(":")[2]

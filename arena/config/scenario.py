@@ -1,11 +1,14 @@
-"""Scenario, world and robot-model files: schema, includes and ``--set`` overrides.
+"""Scenario files: schema, includes, ``--set`` overrides, and the typed scenario they give.
 
-The pipeline (DESIGN §2): read the YAML with line numbers → resolve includes (``world:``
-and ``model:`` given as paths, relative to the file naming them) → apply ``--set``
-overrides → validate against the schema (defaults filled, ``_deg`` → radians). The result
-is a plain nested dict; :func:`arena.load` then builds the world and robots from it.
+The pipeline: read the YAML with line numbers → resolve includes (``world:`` and ``model:``
+given as paths, relative to the file naming them) → apply ``--set`` overrides → validate
+against the schema composed from what is registered (drives, sensors, shapes, and the
+sections services add, such as ``game:``), which builds the typed specs as it goes (defaults
+filled, ``_deg`` → radians) → check the scenario as a whole (:mod:`.checks`: robots placed in
+free space, the sections' own rules). The result is a :class:`ScenarioSpec`; a file that
+loads builds a simulation (only a controller's own code can still fail then).
 
->>> cfg = load_scenario_text('''
+>>> spec = load_scenario_text('''
 ... world: {size: [4, 3]}
 ... robots:
 ...   - name: r1
@@ -13,148 +16,120 @@ is a plain nested dict; :func:`arena.load` then builds the world and robots from
 ...     model: {shape: {type: circle, radius: 0.2},
 ...             drive: {type: differential, wheel_radius: 0.05, axle_half_length: 0.1}}
 ... ''', overrides={"max_time": "5"})
->>> cfg["max_time"], cfg["dt"], round(cfg["robots"][0]["pose"][2], 4)
+>>> spec.max_time, spec.dt, round(spec.robots[0].pose.theta, 4)
 (5.0, 0.01, 1.5708)
 """
 
 from __future__ import annotations
 
+import copy
 import re
+from dataclasses import dataclass, field, replace
 from pathlib import Path
+from types import MappingProxyType
 from typing import Any, Sequence
 
 from ..errors import ConfigError
+from .checks import check_placement, check_sections
 from .defaults import DEFAULTS
-from .maps import MAP_SCHEMA
-from .registry import DRIVES, SECTIONS, SENSORS, SHAPES
-from .schema import (Bool, Ctx, Either, Field, FilePath, KeywordArgs, ListOf, Mapping, Number, Pose, Str, Typed,
-                     Vec, describe)
-from .yamlio import YDict, YList, load_file, loads
+from .registry import SECTIONS
+from .robot import RobotSpec, robot_model_schema, robot_schema
+from .schema import Bool, Ctx, Field, ListOf, Mapping, Number, Str, describe
+from .specs import Build, Source, dump, spec_dict
+from .world import WorldSpec, world_schema
+from .yamlio import YDict, load_file, loads
 
-__all__ = ["scenario_schema", "robot_model_schema", "world_schema", "load_scenario", "load_scenario_text",
-           "resolve_includes", "apply_overrides", "parse_override", "parse_overrides", "ShapeOf",
-           "PLACEMENT_KEYS"]
-
-
-def _check_model(out: dict, ctx: Ctx) -> None:
-    seen: dict[str, int] = {}
-    counts: dict[str, int] = {}
-    for i, sensor in enumerate(out["sensors"]):
-        if sensor["name"] is None:
-            counts[sensor["type"]] = counts.get(sensor["type"], 0) + 1
-            n = counts[sensor["type"]]
-            sensor["name"] = sensor["type"] if n == 1 else f"{sensor['type']}{n}"
-        if sensor["name"] in seen:
-            raise Ctx(ctx.file, f"{ctx.path}.sensors[{i}].name", ctx.line).error(
-                f"duplicate sensor name {sensor['name']!r} (also sensors[{seen[sensor['name']]}])")
-        seen[sensor["name"]] = i
+__all__ = ["ScenarioSpec", "RecordSpec", "scenario_schema", "robot_model_schema", "world_schema", "load_scenario",
+           "load_scenario_text", "scenario_from_dict", "resolve_includes", "apply_overrides", "parse_override",
+           "parse_overrides"]
 
 
-# shapes ---------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class RecordSpec:
+    """What a run records: trajectory samples [Hz], their bound, and every sensor reading."""
 
-#: the keys that place a shape in the world; a robot's shape sits on its body origin
-PLACEMENT_KEYS = ("center", "heading_deg")
+    rate: float = DEFAULTS["record_rate"]
+    max_points: int = DEFAULTS["record_max_points"]
+    sensors: bool = False
 
+    @classmethod
+    def build(cls, checked: dict, source: Source) -> "RecordSpec":
+        return cls(checked["rate"], checked["max_points"], checked["sensors"])
 
-def _shape_schemas(extra: dict[str, Field], body: bool = False) -> dict[str, Mapping]:
-    """Each registered shape's schema plus ``extra`` keys (an obstacle's or a zone's); in a
-    robot's ``body`` frame without the placement keys."""
-    out = {}
-    for name, schema in SHAPES.schemas().items():
-        fields = {k: f for k, f in schema.fields.items() if not (body and k in PLACEMENT_KEYS)}
-        out[name] = Mapping({**fields, **extra}, name=schema.name, check_extra=schema.check_extra)
-    return out
-
-
-class ShapeOf(Typed):
-    """A mapping with a shape ``type`` and its keys (and ``extra`` ones), validated against
-    the registered shapes; the result carries the :class:`~arena.shapes.Shape` under
-    ``shape`` (or is that shape, for ``bare`` robot shapes, which must be convex)."""
-
-    def __init__(self, extra: dict[str, Field], what: str, body: bool = False) -> None:
-        super().__init__(lambda: _shape_schemas(extra, body), what)
-        self.body = body
-
-    def check(self, value: Any, ctx: Ctx) -> Any:
-        out = super().check(value, ctx)
-        shape = SHAPES.get(out["type"]).from_config(out)
-        if self.body:
-            if not shape.convex:
-                raise ctx.error(f"a robot's {out['type']} must be convex")
-            return shape
-        out["shape"] = shape
-        return out
+    def to_dict(self) -> dict[str, Any]:
+        return spec_dict(self, _RECORD)
 
 
-OBSTACLE_FIELDS = {
-    "name": Field(Str(), None, "name reported in events"),
-    "tag": Field(Str(), None, "tag used by game rules"),
-    "friction": Field(Number(ge=0), DEFAULTS["obstacle_friction"], "contact friction"),
-    "movable": Field(Bool(), False, "a dynamic body robots can push"),
-    "mass": Field(Number(gt=0), DEFAULTS["movable_mass"], "[kg], movable only"),
-    "floor_friction": Field(Number(ge=0), DEFAULTS["movable_floor_friction"],
-                            "Coulomb coefficient against the floor, movable only"),
-}
-ZONE_FIELDS = {
-    "name": Field(Str(), doc="zone name used in events and game rules"),
-    "tag": Field(Str(), None, "tag used by game rules"),
-}
+_RECORD = Mapping({
+    "rate": Field(Number(gt=0), DEFAULTS["record_rate"], "[Hz] trajectory samples"),
+    "max_points": Field(Number(integer=True, ge=16), DEFAULTS["record_max_points"]),
+    "sensors": Field(Bool(), False, "record every sensor reading"),
+}, name="record")
 
 
-# schemas --------------------------------------------------------------------------------------
+@dataclass(frozen=True, eq=False)
+class ScenarioSpec:
+    """A validated scenario: settings, world, robots, what to record, and the sections that
+    services add (``sections["game"]``), each in the form its service's schema gives."""
 
-def robot_model_schema() -> Mapping:
-    return Mapping({
-        "name": Field(Str(), None),
-        "description": Field(Str(), None),
-        "shape": Field(ShapeOf({}, "robot shape", body=True)),
-        "mass": Field(Number(gt=0), DEFAULTS["robot_mass"], "[kg]"),
-        "friction": Field(Number(ge=0), DEFAULTS["robot_friction"]),
-        "max_accel": Field(Number(gt=0), DEFAULTS["max_accel"],
-                           "[m/s^2] bound of the control-body force (mass x max_accel)"),
-        "max_angular_accel": Field(Number(gt=0), DEFAULTS["max_angular_accel"], "[rad/s^2]"),
-        "drive": Field(Typed(DRIVES.schemas, "drive type")),
-        "sensors": Field(ListOf(Typed(SENSORS.schemas, "sensor type")), []),
-        "color": Field(Str(), None),
-    }, name="robot model", check_extra=_check_model)
+    name: str
+    world: WorldSpec
+    robots: tuple[RobotSpec, ...] = ()
+    seed: int = DEFAULTS["seed"]
+    dt: float = DEFAULTS["dt"]
+    max_time: float = DEFAULTS["max_time"]
+    goal_tolerance: float = DEFAULTS["goal_tolerance"]
+    record: RecordSpec = field(default_factory=RecordSpec)
+    sections: MappingProxyType = field(default_factory=lambda: MappingProxyType({}))
+    description: str | None = None
+    source: Source = field(default_factory=Source)
+
+    @classmethod
+    def build(cls, checked: dict, source: Source) -> "ScenarioSpec":
+        sections = {name: checked[name] for name in SECTIONS.names() if checked.get(name) is not None}
+        return cls(name=checked["name"], world=checked["world"], robots=tuple(checked["robots"]),
+                   seed=checked["seed"], dt=checked["dt"], max_time=checked["max_time"],
+                   goal_tolerance=checked["goal_tolerance"], record=checked["record"],
+                   sections=MappingProxyType(sections), description=checked["description"], source=source)
+
+    @property
+    def file(self) -> str | None:
+        """The scenario's file (None for text)."""
+        return None if self.source.file is None or self.source.file.startswith("<") else self.source.file
+
+    @property
+    def base_dir(self) -> Path:
+        """The directory the scenario's relative paths are read from."""
+        return Ctx(file=self.source.file).base_dir
+
+    def robot(self, name: str) -> RobotSpec:
+        """The robot called ``name``."""
+        return next(r for r in self.robots if r.name == name)
+
+    def with_robot(self, index: int, **changes: Any) -> "ScenarioSpec":
+        """A copy with robot ``index`` changed (``controller=None``, ``pose=...``)."""
+        robots = list(self.robots)
+        robots[index] = replace(robots[index], **changes)
+        return replace(self, robots=tuple(robots))
+
+    def to_dict(self) -> dict[str, Any]:
+        values = {"name": self.name, "description": self.description, "seed": self.seed, "dt": self.dt,
+                  "max_time": self.max_time, "goal_tolerance": self.goal_tolerance, "world": self.world,
+                  "robots": self.robots, "record": self.record, **self.sections}
+        return dump(scenario_schema(), values)
+
+    def __eq__(self, other: object) -> bool:
+        keys = ("name", "world", "robots", "seed", "dt", "max_time", "goal_tolerance", "record", "description")
+        return isinstance(other, ScenarioSpec) and all(getattr(self, k) == getattr(other, k) for k in keys) and (
+            dict(self.sections) == dict(other.sections))
+
+    __hash__ = None  # type: ignore[assignment]
 
 
-_controller_schema = Either((
-    Mapping({"class": Field(Str()), "params": Field(KeywordArgs(), {}),
-             "rate": Field(Number(gt=0), None)}),
-    Str(),
-), "'module:Class' or {class: 'module:Class', params: {...}}")
-
-
-def world_schema() -> Mapping:
-    return Mapping({
-        "name": Field(Str(), None),
-        "description": Field(Str(), None),
-        "size": Field(Vec(2, Number(gt=0)), doc="[w, h] m; lower-left corner at (0, 0)"),
-        "border": Field(Bool(), DEFAULTS["border"]),
-        "border_thickness": Field(Number(gt=0), DEFAULTS["border_thickness"]),
-        "map": Field(Either((FilePath(), MAP_SCHEMA), "a path to a ROS map YAML or an inline map"), None),
-        "obstacles": Field(ListOf(ShapeOf(OBSTACLE_FIELDS, "obstacle type")), []),
-        "zones": Field(ListOf(ShapeOf(ZONE_FIELDS, "zone type")), []),
-    }, name="world")
-
-
-def _robot_entry_schema() -> Mapping:
-    return Mapping({
-        "name": Field(Str(), None, "defaults to r1, r2, ..."),
-        "model": Field(robot_model_schema()),
-        "pose": Field(Pose(), doc="[x, y, heading_deg]"),
-        "goal": Field(Vec(2), None),
-        "controller": Field(_controller_schema, None),
-        "team": Field(Str(), None),
-        "color": Field(Str(), None),
-    }, name="robot")
-
-
-def scenario_schema() -> Mapping:
+def scenario_schema() -> Build:
     """The scenario schema, composed from what is registered: drives, sensors, shapes and the
     sections services add (``game``: :data:`arena.config.registry.SECTIONS`)."""
-    return Mapping({
+    return Build(Mapping({
         "name": Field(Str(), None),
         "description": Field(Str(), None),
         "seed": Field(Number(integer=True, ge=0), DEFAULTS["seed"]),
@@ -162,14 +137,10 @@ def scenario_schema() -> Mapping:
         "max_time": Field(Number(gt=0), DEFAULTS["max_time"], "[s]"),
         "goal_tolerance": Field(Number(gt=0), DEFAULTS["goal_tolerance"], "[m]"),
         "world": Field(world_schema()),
-        "robots": Field(ListOf(_robot_entry_schema()), []),
-        "record": Field(Mapping({
-            "rate": Field(Number(gt=0), DEFAULTS["record_rate"], "[Hz] trajectory samples"),
-            "max_points": Field(Number(integer=True, ge=16), DEFAULTS["record_max_points"]),
-            "sensors": Field(Bool(), False, "record every sensor reading"),
-        }), {"rate": DEFAULTS["record_rate"], "max_points": DEFAULTS["record_max_points"], "sensors": False}),
+        "robots": Field(ListOf(robot_schema()), []),
+        "record": Field(Build(_RECORD, RecordSpec.build), RecordSpec()),
         **{name: Field(schema, None) for name, schema in SECTIONS.schemas().items()},
-    }, name="scenario")
+    }, name="scenario"), ScenarioSpec.build)
 
 
 # includes ---------------------------------------------------------------------------------------
@@ -305,7 +276,7 @@ def apply_overrides(doc: Any, overrides: dict[str, Any] | None) -> Any:
 
 # entry points ---------------------------------------------------------------------------------
 
-def _finish(doc: Any, file: str | None, overrides: dict[str, Any] | None) -> dict[str, Any]:
+def _finish(doc: Any, file: str | None, overrides: dict[str, Any] | None) -> ScenarioSpec:
     if doc is None:
         raise ConfigError("the file is empty", file=file)
     if not isinstance(doc, dict):
@@ -317,40 +288,36 @@ def _finish(doc: Any, file: str | None, overrides: dict[str, Any] | None) -> dic
         if exc.file is not None:
             raise
         raise ConfigError(exc.message, file=file, key=exc.key, line=exc.line, found=exc.found) from None
-    cfg = scenario_schema().check(doc, Ctx(file=file))
-    names: dict[str, int] = {}
-    for i, robot in enumerate(cfg["robots"]):
-        if robot["name"] is None:
-            robot["name"] = f"r{i + 1}"
-        if robot["name"] in names:
-            line = doc["robots"].line_of(i) if isinstance(doc.get("robots"), YList) else None
-            raise ConfigError(f"duplicate robot name {robot['name']!r} (also robots[{names[robot['name']]}])",
-                              file=file, key=f"robots[{i}].name", line=line)
-        names[robot["name"]] = i
-        if robot["model"]["name"] is None:
-            robot["model"]["name"] = robot["name"]
-    if cfg["name"] is None:
-        cfg["name"] = Path(file).stem if file and not file.startswith("<") else "scenario"
-    cfg["_file"] = file
-    cfg["_lines"] = _robot_lines(doc)
-    cfg["_controller_lines"] = _robot_lines(doc, "controller")
-    return cfg
+    spec: ScenarioSpec = scenario_schema().check(doc, Ctx(file=file))
+    robots, names = [], {}
+    for i, robot in enumerate(spec.robots):
+        name = robot.name if robot.name is not None else f"r{i + 1}"
+        if name in names:
+            raise robot.source.child("name").error(f"duplicate robot name {name!r} (also robots[{names[name]}])")
+        names[name] = i
+        model = robot.model if robot.model.name is not None else replace(robot.model, name=name)
+        robots.append(replace(robot, name=name, model=model))
+    name = spec.name if spec.name is not None else (
+        Path(file).stem if file and not file.startswith("<") else "scenario")
+    spec = replace(spec, name=name, robots=tuple(robots))
+    check_placement(spec.world, spec.robots)
+    check_sections(spec.sections, spec)
+    return spec
 
 
-def _robot_lines(doc: Any, key: str = "pose") -> list[int | None]:
-    robots = doc.get("robots") if isinstance(doc, dict) else None
-    if isinstance(robots, YList):
-        return [r.line_of(key) if isinstance(r, YDict) else robots.line_of(i) for i, r in enumerate(robots)]
-    return []
-
-
-def load_scenario(path: str | Path, overrides: dict[str, Any] | None = None) -> dict[str, Any]:
-    """Read, resolve, override and validate a scenario file; returns the config dict."""
+def load_scenario(path: str | Path, overrides: dict[str, Any] | None = None) -> ScenarioSpec:
+    """Read, resolve, override, validate and check a scenario file."""
     path = Path(path)
     return _finish(load_file(path), str(path), overrides)
 
 
 def load_scenario_text(text: str, overrides: dict[str, Any] | None = None,
-                       file: str = "<string>") -> dict[str, Any]:
+                       file: str = "<string>") -> ScenarioSpec:
     """Like :func:`load_scenario` for YAML text (relative paths resolve against the cwd)."""
     return _finish(loads(text, file=file), file, overrides)
+
+
+def scenario_from_dict(doc: dict[str, Any], overrides: dict[str, Any] | None = None,
+                       file: str = "<dict>") -> ScenarioSpec:
+    """Like :func:`load_scenario` for a mapping in the form of the files (``spec.to_dict()``)."""
+    return _finish(copy.deepcopy(doc), file, overrides)

@@ -15,8 +15,10 @@ from __future__ import annotations
 
 from .checks import Setting, check_game
 from .rules import Game
-from .schema import COLLISION_KINDS, END_SCHEMAS, GAME_SCHEMA, PENALTY_SCHEMA, TIMER_SCHEMA, TRIGGER_SCHEMA
+from .schema import (COLLISION_KINDS, END_SCHEMAS, GAME_SCHEMA, PENALTY_SCHEMA, TIMER_SCHEMA, TRIGGER_SCHEMA, EndSpec,
+                     GameSpec, PenaltySpec, TimerSpec, TriggerSpec)
 from .scoring import Scoreboard, competitor_map
 
 __all__ = ["Game", "GAME_SCHEMA", "END_SCHEMAS", "TRIGGER_SCHEMA", "TIMER_SCHEMA", "PENALTY_SCHEMA",
-           "COLLISION_KINDS", "Scoreboard", "competitor_map", "Setting", "check_game"]
+           "COLLISION_KINDS", "Scoreboard", "competitor_map", "Setting", "check_game", "GameSpec", "TriggerSpec",
+           "TimerSpec", "EndSpec", "PenaltySpec"]

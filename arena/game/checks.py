@@ -12,9 +12,10 @@ import difflib
 from dataclasses import dataclass
 from typing import Any, Iterable
 
+from ..config.specs import Source
 from ..errors import ConfigError
 from ..world import Zone
-from .schema import ZONE_KEYS
+from .schema import GameSpec
 from .scoring import competitor_map
 
 __all__ = ["Setting", "check_game", "matches"]
@@ -34,27 +35,26 @@ class Setting:
     max_time: float
 
 
-def matches(rule: dict[str, Any], name: str, team: str | None) -> bool:
+def matches(rule: Any, name: str, team: str | None) -> bool:
     """Whether a rule's ``robot`` and ``team`` keys (unset: any) select this robot."""
-    return ((rule.get("robot") is None or rule["robot"] == name)
-            and (rule.get("team") is None or rule["team"] == team))
+    return ((rule.robot is None or rule.robot == name)
+            and (rule.team is None or rule.team == team))
 
 
 class _Checker:
-    def __init__(self, cfg: dict[str, Any], setting: Setting) -> None:
-        self.cfg = cfg
+    def __init__(self, game: GameSpec, setting: Setting) -> None:
+        self.game = game
         self.s = setting
-        self.competitor_of = competitor_map([(n, t) for n, t, _ in setting.robots], cfg["scoring"])
+        self.competitor_of = competitor_map([(n, t) for n, t, _ in setting.robots], game.scoring)
         self.competitors = set(self.competitor_of.values())
         self.teams = {t for _, t, _ in setting.robots if t}
         self.tags = {tag for _, tag, _ in setting.objects if tag}
 
-    def error(self, where: tuple[str, int | None], key: str | None, message: str, found: Any = None) -> ConfigError:
-        path, line = where
-        full = f"game.{path}" if path and not path.startswith("game") else (path or "game")
+    def error(self, where: Source, key: str | None, message: str, found: Any = None) -> ConfigError:
+        full = where.key or "game"
         if key:
             full += f".{key}"
-        return ConfigError(message, file=self.s.file, key=full, line=line,
+        return ConfigError(message, file=where.file, key=full, line=where.line,
                            found=None if found is None else repr(found))
 
     def name(self, where, key: str, value: str | None, known: Iterable[str], what: str) -> None:
@@ -72,63 +72,62 @@ class _Checker:
             self.name(where, "to", to, known, "robot, team or keyword")
 
     def references(self) -> None:
-        cfg, zones, robots = self.cfg, self.s.zones, [n for n, _, _ in self.s.robots]
-        for trig in cfg["triggers"]:
-            where = trig["_where"]
-            kind = next(k for k in ZONE_KEYS if trig[k] is not None)
-            self.name(where, kind, trig[kind], zones, "zone")
-            self.name(where, "robot", trig["robot"], robots, "robot")
-            self.name(where, "team", trig["team"], self.teams, "team")
-            self.name(where, "tag", trig["tag"], self.tags, "movable-object tag")
-            self.recipient(where, trig["to"], {"self"} if trig["tag"] is None else {"last_touch"})
-        for timer in cfg["timers"]:
-            self.recipient(timer["_where"], timer["to"], {"all"})
-        for end in cfg["end"]:
-            where = end["_where"]
-            if "zone" in end:
-                self.name(where, "zone", end["zone"], zones, "zone")
-            self.name(where, "robot", end.get("robot"), robots, "robot")
-            self.name(where, "team", end.get("team"), self.teams, "team")
-            if end["type"] == "all_in_zone":
-                self.name(where, "tag", end["tag"], self.tags, "movable-object tag")
-            if end["type"] == "score" and end["who"] is not None:
-                self.name(where, "who", end["who"], self.competitors, "competitor (robot or team)")
+        game, zones, robots = self.game, self.s.zones, [n for n, _, _ in self.s.robots]
+        for trig in game.triggers:
+            where = trig.source
+            self.name(where, f"on_{trig.on}", trig.zone, zones, "zone")
+            self.name(where, "robot", trig.robot, robots, "robot")
+            self.name(where, "team", trig.team, self.teams, "team")
+            self.name(where, "tag", trig.tag, self.tags, "movable-object tag")
+            self.recipient(where, trig.to, {"self"} if trig.tag is None else {"last_touch"})
+        for timer in game.timers:
+            self.recipient(timer.source, timer.to, {"all"})
+        for end in game.end:
+            where = end.source
+            if end.zone is not None:
+                self.name(where, "zone", end.zone, zones, "zone")
+            self.name(where, "robot", end.robot, robots, "robot")
+            self.name(where, "team", end.team, self.teams, "team")
+            if end.type == "all_in_zone":
+                self.name(where, "tag", end.tag, self.tags, "movable-object tag")
+            if end.type == "score" and end.who is not None:
+                self.name(where, "who", end.who, self.competitors, "competitor (robot or team)")
 
     def arena(self) -> bool:
         """Whether robots can leave the arena (a zone bounds play, or the world has no border)."""
-        cfg = self.cfg
-        if cfg["arena"]:
-            self.name(cfg["_where"], "arena", cfg["arena"], self.s.zones, "zone")
-            zone = self.s.zones[cfg["arena"]]
+        game = self.game
+        if game.arena:
+            self.name(game.source, "arena", game.arena, self.s.zones, "zone")
+            zone = self.s.zones[game.arena]
             for name, _, (x, y) in self.s.robots:
                 if not zone.contains(x, y):
-                    raise self.error(cfg["_where"], "arena", f"robot {name!r} starts outside the arena "
-                                                             f"zone {cfg['arena']!r}", cfg["arena"])
+                    raise self.error(game.source, "arena", f"robot {name!r} starts outside the arena "
+                                                           f"zone {game.arena!r}", game.arena)
             return True
         return not self.s.border
 
     def ends(self, bounded: bool) -> None:
-        cfg, s = self.cfg, self.s
-        for end in cfg["end"]:
-            where, kind = end["_where"], end["type"]
-            if "zone" in end:
-                zone = s.zones[end["zone"]]
+        game, s = self.game, self.s
+        for end in game.end:
+            where, kind = end.source, end.type
+            if end.zone is not None:
+                zone = s.zones[end.zone]
                 free = zone.geometry.difference(s.obstacles)
                 if free.is_empty or free.area <= 0:
-                    raise self.error(where, "zone", f"can never be met: zone {end['zone']!r} lies "
+                    raise self.error(where, "zone", f"can never be met: zone {end.zone!r} lies "
                                                     "entirely inside obstacles")
             if kind == "reach_zone":
                 for name, team, (x, y) in s.robots:
                     if matches(end, name, team) and zone.contains(x, y):
                         raise self.error(where, "zone", f"met before the match starts: robot {name!r} "
-                                                        f"starts inside zone {end['zone']!r}")
+                                                        f"starts inside zone {end.zone!r}")
             elif kind == "all_in_zone":
-                objs = [xy for _, tag, xy in s.objects if tag == end["tag"]]
+                objs = [xy for _, tag, xy in s.objects if tag == end.tag]
                 if all(zone.contains(x, y) for x, y in objs):
-                    raise self.error(where, "zone", f"met before the match starts: every {end['tag']!r} "
-                                                    f"object starts inside zone {end['zone']!r}")
+                    raise self.error(where, "zone", f"met before the match starts: every {end.tag!r} "
+                                                    f"object starts inside zone {end.zone!r}")
             elif kind in ("leaves_arena", "last_standing"):
-                eliminating = kind == "last_standing" and any(t["eliminate"] for t in cfg["triggers"])
+                eliminating = kind == "last_standing" and any(t.eliminate for t in game.triggers)
                 if not bounded and not eliminating:
                     raise self.error(where, "type", "can never be met: the world has a border and the "
                                                     "game no `arena` zone, so no robot can leave the arena"
@@ -136,20 +135,20 @@ class _Checker:
                 if kind == "last_standing" and len(self.competitors) < 2:
                     raise self.error(where, "type", "can never be met: needs at least two competitors")
             elif kind == "time_limit":
-                if end["time"] > s.max_time + 1e-9:
+                if end.time > s.max_time + 1e-9:
                     raise self.error(where, "time", f"can never be met: the scenario's max_time "
-                                                    f"({s.max_time:g} s) ends the run first", end["time"])
+                                                    f"({s.max_time:g} s) ends the run first", end.time)
             elif kind == "score":
-                if end["threshold"] <= 0:
+                if end.threshold <= 0:
                     raise self.error(where, "threshold", "met before the match starts: scores start at 0",
-                                     end["threshold"])
-                if not [t for t in cfg["triggers"] + cfg["timers"] if t["score"] > 0]:
+                                     end.threshold)
+                if not [t for t in (*game.triggers, *game.timers) if t.score > 0]:
                     raise self.error(where, "threshold", "can never be met: no trigger or timer awards "
-                                                         "positive points", end["threshold"])
+                                                         "positive points", end.threshold)
 
 
-def check_game(cfg: dict[str, Any], setting: Setting) -> None:
-    """Check a validated ``game:`` section against its scenario (raises ConfigError)."""
-    checker = _Checker(cfg, setting)
+def check_game(game: GameSpec, setting: Setting) -> None:
+    """Check a ``game:`` section against its scenario (raises ConfigError)."""
+    checker = _Checker(game, setting)
     checker.references()
     checker.ends(checker.arena())

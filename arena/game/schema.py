@@ -1,26 +1,35 @@
-"""The ``game:`` section of a scenario: arena zone, scoring, triggers, timers, end conditions
-and penalties (every key is documented in the README's game section).
+"""The ``game:`` section of a scenario and its typed spec: arena zone, scoring, triggers,
+timers, end conditions and penalties (every key is documented in the README's game section).
 
-Each trigger, timer and end condition remembers its key path and line (``_where``), so a rule
-that names something the scenario lacks is reported where it stands.
+The schema builds a :class:`GameSpec` as it validates; each trigger, timer and end condition
+knows where it was read (``source``), so a rule that names something the scenario lacks is
+reported where it stands.
+
+>>> from arena.config.schema import Ctx
+>>> spec = GAME_SCHEMA.check({"triggers": [{"on_enter": "pad", "score": 1}],
+...                           "end": [{"type": "time_limit", "time": 30}]}, Ctx(path="game"))
+>>> t = spec.triggers[0]
+>>> (t.zone, t.on, t.score, t.source.key), spec.end[0].time
+(('pad', 'enter', 1.0, 'game.triggers[0]'), 30.0)
+>>> spec.to_dict()
+{'triggers': [{'on_enter': 'pad', 'score': 1.0}], 'end': [{'type': 'time_limit', 'time': 30.0}]}
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
+from typing import Any
+
 from ..config.schema import Bool, Ctx, Field, ListOf, Mapping, Number, Str, Typed
+from ..config.specs import Build, Source, dump, spec_dict
 
 __all__ = ["GAME_SCHEMA", "END_SCHEMAS", "TRIGGER_SCHEMA", "TIMER_SCHEMA", "PENALTY_SCHEMA",
-           "COLLISION_KINDS", "ZONE_KEYS"]
+           "COLLISION_KINDS", "ZONE_KEYS", "GameSpec", "TriggerSpec", "TimerSpec", "EndSpec", "PenaltySpec"]
 
 #: what a trigger's zone is named by: exactly one of these keys
 ZONE_KEYS = ("on_enter", "on_exit", "on_stay")
 
 COLLISION_KINDS = ("wall", "obstacle", "map", "robot", "movable")
-
-
-def _keep_line(out: dict, ctx: Ctx) -> None:
-    """Remember the item's key path and line so a rule's semantic errors can point at it."""
-    out["_where"] = (ctx.path, ctx.line)
 
 
 def _check_trigger(out: dict, ctx: Ctx) -> None:
@@ -30,7 +39,6 @@ def _check_trigger(out: dict, ctx: Ctx) -> None:
                         + (f"; found {', '.join(kinds)}" if kinds else ""))
     if out["tag"] is not None and (out["robot"] is not None or out["team"] is not None):
         raise ctx.error("a trigger is for a robot (robot/team) or for tagged objects (tag), not both")
-    _keep_line(out, ctx)
 
 
 def _check_timer(out: dict, ctx: Ctx) -> None:
@@ -38,7 +46,6 @@ def _check_timer(out: dict, ctx: Ctx) -> None:
         raise ctx.error("a timer needs exactly one of 'at' or 'every' [s]")
     if out["score"] != 0 and out["to"] is None:
         raise ctx.error("a timer that scores needs 'to' (a robot, a team or 'all')")
-    _keep_line(out, ctx)
 
 
 TRIGGER_SCHEMA = Mapping({
@@ -68,13 +75,12 @@ TIMER_SCHEMA = Mapping({
 _subject = {"robot": Field(Str(), None, "default: any robot"), "team": Field(Str(), None)}
 
 END_SCHEMAS: dict[str, Mapping] = {
-    "reach_zone": Mapping({"zone": Field(Str()), **_subject}, check_extra=_keep_line),
-    "all_in_zone": Mapping({"tag": Field(Str()), "zone": Field(Str())}, check_extra=_keep_line),
-    "leaves_arena": Mapping(dict(_subject), check_extra=_keep_line),
-    "last_standing": Mapping({}, check_extra=_keep_line),
-    "time_limit": Mapping({"time": Field(Number(gt=0), doc="[s]")}, check_extra=_keep_line),
-    "score": Mapping({"threshold": Field(Number()), "who": Field(Str(), None, "default: any competitor")},
-                     check_extra=_keep_line),
+    "reach_zone": Mapping({"zone": Field(Str()), **_subject}),
+    "all_in_zone": Mapping({"tag": Field(Str()), "zone": Field(Str())}),
+    "leaves_arena": Mapping(dict(_subject)),
+    "last_standing": Mapping({}),
+    "time_limit": Mapping({"time": Field(Number(gt=0), doc="[s]")}),
+    "score": Mapping({"threshold": Field(Number()), "who": Field(Str(), None, "default: any competitor")}),
 }
 
 PENALTY_SCHEMA = Mapping({
@@ -84,14 +90,133 @@ PENALTY_SCHEMA = Mapping({
     "leave_arena": Field(Number(ge=0), 0.0, "points taken when a robot leaves the arena"),
 }, name="penalties")
 
-GAME_SCHEMA = Mapping({
+@dataclass(frozen=True)
+class TriggerSpec:
+    """A rule firing when a robot (or a tagged object) enters, leaves or stays in a zone."""
+
+    on_enter: str | None = None
+    on_exit: str | None = None
+    on_stay: str | None = None
+    name: str | None = None
+    robot: str | None = None
+    team: str | None = None
+    tag: str | None = None
+    every: float = 1.0
+    score: float = 0.0
+    to: str | None = None
+    once: bool = False
+    eliminate: bool = False
+    source: Source = field(default_factory=Source, compare=False)
+
+    @property
+    def zone(self) -> str:
+        """The zone it watches (its ``on_enter``, ``on_exit`` or ``on_stay``)."""
+        return next(z for z in (self.on_enter, self.on_exit, self.on_stay) if z is not None)
+
+    @property
+    def on(self) -> str:
+        """``"enter"``, ``"exit"`` or ``"stay"``."""
+        return "enter" if self.on_enter is not None else "exit" if self.on_exit is not None else "stay"
+
+    def to_dict(self) -> dict[str, Any]:
+        return spec_dict(self, TRIGGER_SCHEMA)
+
+
+@dataclass(frozen=True)
+class TimerSpec:
+    """A rule firing at a time, or every so often."""
+
+    name: str | None = None
+    at: float | None = None
+    every: float | None = None
+    score: float = 0.0
+    to: str | None = None
+    source: Source = field(default_factory=Source, compare=False)
+
+    def to_dict(self) -> dict[str, Any]:
+        return spec_dict(self, TIMER_SCHEMA)
+
+
+@dataclass(frozen=True)
+class EndSpec:
+    """An end condition: its ``type`` and the keys that type has (the others stay None)."""
+
+    type: str
+    zone: str | None = None
+    robot: str | None = None
+    team: str | None = None
+    tag: str | None = None
+    time: float | None = None
+    threshold: float | None = None
+    who: str | None = None
+    source: Source = field(default_factory=Source, compare=False)
+
+    @classmethod
+    def build(cls, checked: dict, source: Source) -> "EndSpec":
+        return cls(source=source, **checked)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"type": self.type, **spec_dict(self, END_SCHEMAS[self.type], skip=("type",))}
+
+
+@dataclass(frozen=True)
+class PenaltySpec:
+    """Points taken for contacts (with what) and for leaving the arena."""
+
+    collision: float = 0.0
+    collision_with: tuple[str, ...] = ("wall", "obstacle", "map")
+    leave_arena: float = 0.0
+
+    def to_dict(self) -> dict[str, Any]:
+        return dump(PENALTY_SCHEMA, {"collision": self.collision, "collision_with": list(self.collision_with),
+                                     "leave_arena": self.leave_arena})
+
+
+@dataclass(frozen=True)
+class GameSpec:
+    """The rules of a match."""
+
+    arena: str | None = None
+    scoring: str = "auto"
+    triggers: tuple[TriggerSpec, ...] = ()
+    timers: tuple[TimerSpec, ...] = ()
+    end: tuple[EndSpec, ...] = ()
+    penalties: PenaltySpec = field(default_factory=PenaltySpec)
+    source: Source = field(default_factory=Source, compare=False)
+
+    @classmethod
+    def build(cls, checked: dict, source: Source) -> "GameSpec":
+        return cls(arena=checked["arena"], scoring=checked["scoring"], triggers=tuple(checked["triggers"]),
+                   timers=tuple(checked["timers"]), end=tuple(checked["end"]), penalties=checked["penalties"],
+                   source=source)
+
+    def to_dict(self) -> dict[str, Any]:
+        out = spec_dict(self, _GAME, skip=("penalties",))
+        penalties = self.penalties.to_dict()
+        if penalties:
+            out["penalties"] = penalties
+        return out
+
+
+def _build(cls: type) -> Any:
+    return lambda checked, source: cls(source=source, **checked)
+
+
+TRIGGER_SPEC = Build(TRIGGER_SCHEMA, _build(TriggerSpec))
+TIMER_SPEC = Build(TIMER_SCHEMA, _build(TimerSpec))
+PENALTY_SPEC = Build(PENALTY_SCHEMA, lambda c, s: PenaltySpec(c["collision"], tuple(c["collision_with"]),
+                                                               c["leave_arena"]))
+
+_GAME = Mapping({
     "arena": Field(Str(), None, "zone bounding play: a robot whose centre leaves it is out "
                                 "(default: the world rectangle)"),
     "scoring": Field(Str(("auto", "teams", "robots")), "auto",
                      "auto: by team when any robot has a `team`, else by robot"),
-    "triggers": Field(ListOf(TRIGGER_SCHEMA), []),
-    "timers": Field(ListOf(TIMER_SCHEMA), []),
-    "end": Field(ListOf(Typed(lambda: END_SCHEMAS, "end condition")), []),
-    "penalties": Field(PENALTY_SCHEMA, {"collision": 0.0, "collision_with": ["wall", "obstacle", "map"],
-                                        "leave_arena": 0.0}),
-}, name="game", check_extra=_keep_line)
+    "triggers": Field(ListOf(TRIGGER_SPEC), []),
+    "timers": Field(ListOf(TIMER_SPEC), []),
+    "end": Field(ListOf(Build(Typed(lambda: END_SCHEMAS, "end condition"), EndSpec.build)), []),
+    "penalties": Field(PENALTY_SPEC, PenaltySpec()),
+}, name="game")
+
+#: the ``game:`` section: a :class:`GameSpec`
+GAME_SCHEMA = Build(_GAME, GameSpec.build)

@@ -106,10 +106,10 @@ def plot_trajectories(out_dir: Path, rows: Sequence[dict], path: Path, manifest:
     sims = {}
     for n in names:   # the world only: the scenario's own controllers need not be importable here
         try:
-            cfg = load_scenario(worlds[n])
-            for robot in cfg["robots"]:
-                robot["controller"] = None
-            sims[n] = Simulation(cfg)
+            spec = load_scenario(worlds[n])
+            for i in range(len(spec.robots)):
+                spec = spec.with_robot(i, controller=None)
+            sims[n] = Simulation(spec)
         except ConfigError:
             continue
     names = [n for n in names if n in sims]

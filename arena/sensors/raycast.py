@@ -558,7 +558,7 @@ class _PolyGroup(NamedTuple):
 class Bodies:
     """The moving bodies a ray caster sees, with their outlines in their own frames.
 
-    Bodies are the ``movables`` (:class:`~arena.world.Movable`: ``spec``, ``local_polygon``)
+    Bodies are the ``movables`` (:class:`~arena.world.Movable`: ``shape``, ``local_polygon``)
     then the ``robots`` (anything with ``index`` and a pymunk ``shape``: a Circle or a
     Poly). :meth:`geometry` places them all at given poses in one vectorised pass, with
     the same arithmetic (bit for bit) as placing each alone.
@@ -567,9 +567,9 @@ class Bodies:
     def __init__(self, movables: Sequence[Any] = (), robots: Sequence[Any] = ()) -> None:
         outlines: list[tuple[int, int, float, np.ndarray | None]] = []   # (kind, id, radius, ring)
         for i, movable in enumerate(movables):
-            spec = movable.spec
-            if spec["type"] == "circle":
-                outlines.append((MOVABLE, i, float(spec["radius"]), None))
+            circle = movable.shape.circle()
+            if circle is not None:
+                outlines.append((MOVABLE, i, float(circle[2]), None))
             else:
                 ring = np.asarray(movable.local_polygon.exterior.coords, dtype=np.float64)
                 outlines.append((MOVABLE, i, 0.0, ring))

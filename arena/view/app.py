@@ -229,7 +229,7 @@ class ViewApp:
     def reset(self) -> None:
         """Reload the scenario with the same seed (camera and selection are kept)."""
         self.held.clear()
-        self.sim = Simulation(self.sim.cfg, seed=self.sim.seed)
+        self.sim = Simulation(self.sim.scenario, seed=self.sim.seed)
         selected = self.selected
         self.renderer.sim = self.sim
         self.selected = selected if selected in self.sim.robot_by_name else None

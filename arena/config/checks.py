@@ -1,0 +1,56 @@
+"""Checks across a scenario, made when it is loaded: what the schema of one key cannot see.
+
+Robots start inside the world, off the obstacles and the border, and apart from each other;
+each section a service added checks itself against the scenario (the game: every rule names
+what the scenario has, every end condition can be met; :func:`check_sections`). So
+``arena validate`` is complete, and a scenario that loads builds.
+
+>>> from arena.config import load_scenario_text
+>>> load_scenario_text('''
+... world: {size: [4, 3], obstacles: [{type: circle, center: [1, 1], radius: 0.5}]}
+... robots:
+...   - {pose: [1.2, 1, 0], model: {shape: {type: circle, radius: 0.2},
+...      drive: {type: differential, wheel_radius: 0.05, axle_half_length: 0.1}}}
+... ''')
+Traceback (most recent call last):
+...
+arena.errors.ConfigError: <string>:4: robots[0].pose: robot 'r1' (radius 0.2) overlaps an obstacle or the border, found a list of 2 items
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Mapping, Sequence
+
+from .registry import SECTIONS
+from .robot import RobotSpec
+from .world import WorldSpec
+
+__all__ = ["check_placement", "check_sections"]
+
+
+def check_placement(world: WorldSpec, robots: Sequence[RobotSpec]) -> None:
+    """Every robot inside the world, clear of obstacles and the border, and of the robots before it."""
+    w, h = world.size
+    placed: list[tuple[str, float, float, float]] = []
+    for robot in robots:
+        x, y, _ = robot.pose
+        radius = robot.model.shape.bounding_radius
+        where = robot.source.child("pose")
+        if not (0.0 <= x <= w and 0.0 <= y <= h):
+            raise where.error(f"robot {robot.name!r} is outside the world (size {w:g} x {h:g})", [x, y])
+        if not world.is_free(x, y, radius):
+            raise where.error(f"robot {robot.name!r} (radius {radius:g}) overlaps an obstacle or the border", [x, y])
+        for name, ox, oy, r in placed:
+            if math.hypot(ox - x, oy - y) < r + radius:
+                raise where.error(f"robot {robot.name!r} overlaps robot {name!r}", [x, y])
+        placed.append((robot.name, x, y, radius))
+
+
+def check_sections(sections: Mapping[str, Any], scenario: Any) -> None:
+    """Each section's own check against the whole scenario: the registered class's
+    ``check(section, scenario)`` (raises :class:`~arena.errors.ConfigError` where it is wrong)."""
+    for name, section in sections.items():
+        check = getattr(SECTIONS.get(name), "check", None)
+        if check is not None:
+            check(section, scenario)

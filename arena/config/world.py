@@ -1,0 +1,235 @@
+"""The world as a file describes it: size, border, bitmap map, obstacles and zones.
+
+Obstacles and zones are a registered shape (:data:`~arena.config.registry.SHAPES`) plus
+their own keys; a bitmap map is read when the scenario is loaded, so the free space is known
+then (:attr:`WorldSpec.obstacle_geometry`) and robots are placed in it before anything runs.
+:class:`arena.world.World` is built from a :class:`WorldSpec`.
+
+>>> spec = world_schema().check({"size": [4, 3], "obstacles": [
+...     {"type": "rect", "center": [2, 1.5], "size": [1, 1], "movable": True}]}, Ctx())
+>>> spec.obstacles[0].name, spec.is_free(0.5, 0.5), spec.is_free(2.0, 1.5)
+('object0', True, True)
+>>> spec.obstacles[0].to_dict()
+{'type': 'rect', 'center': [2.0, 1.5], 'size': [1.0, 1.0], 'heading_deg': 0.0, 'name': 'object0', 'movable': True}
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from functools import cached_property
+from pathlib import Path
+from types import MappingProxyType
+from typing import Any
+
+import shapely
+from shapely.geometry import Polygon, box
+
+from ..grid import OccupancyGrid, grid_rectangles
+from .defaults import DEFAULTS
+from .maps import MAP_SCHEMA, load_bitmap_map
+from .registry import SHAPES
+from .schema import Bool, Ctx, Either, Field, FilePath, ListOf, Mapping, Number, Str, Typed, Vec
+from .specs import Build, Source, dump, frozen, spec_dict
+
+__all__ = ["ShapeOf", "PLACEMENT_KEYS", "ObstacleSpec", "ZoneSpec", "MapSpec", "WorldSpec", "world_schema",
+           "OBSTACLE_FIELDS", "ZONE_FIELDS", "obstacle_union"]
+
+#: the keys that place a shape in the world; a robot's shape sits on its body origin
+PLACEMENT_KEYS = ("center", "heading_deg")
+
+
+def _shape_schemas(extra: dict[str, Field], body: bool = False) -> dict[str, Mapping]:
+    """Each registered shape's schema plus ``extra`` keys (an obstacle's or a zone's); in a
+    robot's ``body`` frame without the placement keys."""
+    out = {}
+    for name, schema in SHAPES.schemas().items():
+        fields = {k: f for k, f in schema.fields.items() if not (body and k in PLACEMENT_KEYS)}
+        out[name] = Mapping({**fields, **extra}, name=schema.name, check_extra=schema.check_extra)
+    return out
+
+
+class ShapeOf(Typed):
+    """A mapping with a shape ``type`` and its keys (and ``extra`` ones), validated against
+    the registered shapes; the result carries the :class:`~arena.shapes.Shape` under
+    ``shape`` (or is that shape, for ``body`` robot shapes, which must be convex)."""
+
+    def __init__(self, extra: dict[str, Field], what: str, body: bool = False) -> None:
+        super().__init__(lambda: _shape_schemas(extra, body), what)
+        self.body = body
+
+    def check(self, value: Any, ctx: Ctx) -> Any:
+        out = super().check(value, ctx)
+        shape = SHAPES.get(out["type"]).from_config(out)
+        if self.body:
+            if not shape.convex:
+                raise ctx.error(f"a robot's {out['type']} must be convex")
+            return shape
+        out["shape"] = shape
+        return out
+
+
+OBSTACLE_FIELDS = {
+    "name": Field(Str(), None, "name reported in events"),
+    "tag": Field(Str(), None, "tag used by game rules"),
+    "friction": Field(Number(ge=0), DEFAULTS["obstacle_friction"], "contact friction"),
+    "movable": Field(Bool(), False, "a dynamic body robots can push"),
+    "mass": Field(Number(gt=0), DEFAULTS["movable_mass"], "[kg], movable only"),
+    "floor_friction": Field(Number(ge=0), DEFAULTS["movable_floor_friction"],
+                            "Coulomb coefficient against the floor, movable only"),
+}
+ZONE_FIELDS = {
+    "name": Field(Str(), doc="zone name used in events and game rules"),
+    "tag": Field(Str(), None, "tag used by game rules"),
+}
+
+
+@dataclass(frozen=True)
+class ObstacleSpec:
+    """A static or movable obstacle: its shape and its properties (name, tag, friction, mass)."""
+
+    shape: Any   # a registered arena.shapes.Shape (for a model: in the body frame)
+    name: str
+    tag: str | None = None
+    friction: float = DEFAULTS["obstacle_friction"]
+    movable: bool = False
+    mass: float = DEFAULTS["movable_mass"]
+    floor_friction: float = DEFAULTS["movable_floor_friction"]
+    source: Source = field(default_factory=Source, compare=False)
+
+    @classmethod
+    def build(cls, checked: dict, source: Source) -> "ObstacleSpec":
+        return cls(shape=checked["shape"], name=checked["name"], tag=checked["tag"], friction=checked["friction"],
+                   movable=checked["movable"], mass=checked["mass"], floor_friction=checked["floor_friction"],
+                   source=source)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {**self.shape.to_dict(), **spec_dict(self, Mapping(OBSTACLE_FIELDS), skip=("shape",))}
+
+
+@dataclass(frozen=True)
+class ZoneSpec:
+    """A named region without collision (its shape), and the tag game rules may use."""
+
+    shape: Any   # a registered arena.shapes.Shape (for a model: in the body frame)
+    name: str
+    tag: str | None = None
+    source: Source = field(default_factory=Source, compare=False)
+
+    @classmethod
+    def build(cls, checked: dict, source: Source) -> "ZoneSpec":
+        return cls(shape=checked["shape"], name=checked["name"], tag=checked["tag"], source=source)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {**self.shape.to_dict(), **spec_dict(self, Mapping(ZONE_FIELDS), skip=("shape",))}
+
+
+@dataclass(frozen=True)
+class MapSpec:
+    """A bitmap map: where it was read from (a map file, or keys inline) and its grid."""
+
+    grid: OccupancyGrid = field(compare=False, repr=False)
+    path: Path | None = None          # the map_server YAML, or None for an inline map
+    settings: MappingProxyType = field(default_factory=lambda: MappingProxyType({}))   # inline keys
+    source: Source = field(default_factory=Source, compare=False)
+
+    @classmethod
+    def build(cls, checked: Any, source: Source) -> "MapSpec":
+        ctx = Ctx(source.file, source.key, source.line)
+        grid = load_bitmap_map(checked, ctx)
+        if isinstance(checked, dict):
+            return cls(grid, None, frozen(checked), source)
+        return cls(grid, Path(checked), MappingProxyType({}), source)
+
+    def to_dict(self) -> Any:
+        return str(self.path) if self.path is not None else dump(MAP_SCHEMA, dict(self.settings))
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, MapSpec) and (self.path, dict(self.settings)) == (other.path, dict(other.settings))
+
+    __hash__ = None  # type: ignore[assignment]
+
+
+@dataclass(frozen=True)
+class WorldSpec:
+    """The world: its size, border, bitmap map, obstacles and zones."""
+
+    size: tuple[float, float]
+    border: bool = DEFAULTS["border"]
+    border_thickness: float = DEFAULTS["border_thickness"]
+    map: MapSpec | None = None
+    obstacles: tuple[ObstacleSpec, ...] = ()
+    zones: tuple[ZoneSpec, ...] = ()
+    name: str | None = None
+    description: str | None = None
+    source: Source = field(default_factory=Source, compare=False)
+
+    @classmethod
+    def build(cls, checked: dict, source: Source) -> "WorldSpec":
+        # unnamed obstacles are named as the events report them: object<k> (the k-th movable
+        # one) or obstacle<i> (the i-th entry)
+        obstacles, movables = [], 0
+        for i, o in enumerate(checked["obstacles"]):
+            if o.name is None:
+                o = replace(o, name=f"object{movables}" if o.movable else f"obstacle{i}")
+            movables += o.movable
+            obstacles.append(o)
+        return cls(size=tuple(checked["size"]), border=checked["border"], border_thickness=checked["border_thickness"],
+                   map=checked["map"], obstacles=tuple(obstacles), zones=tuple(checked["zones"]),
+                   name=checked["name"], description=checked["description"], source=source)
+
+    def to_dict(self) -> dict[str, Any]:
+        return spec_dict(self, world_schema())
+
+    @property
+    def static_obstacles(self) -> list[ObstacleSpec]:
+        return [o for o in self.obstacles if not o.movable]
+
+    @property
+    def movable_obstacles(self) -> list[ObstacleSpec]:
+        return [o for o in self.obstacles if o.movable]
+
+    @staticmethod
+    def static_geometry(obstacle: ObstacleSpec) -> Polygon:
+        """A static obstacle's shapely geometry for the free space (a circle as a 256-gon)."""
+        return obstacle.shape.geometry(segments=256) if obstacle.shape.circle() is not None else obstacle.shape.geometry()
+
+    @cached_property
+    def obstacle_geometry(self) -> Any:
+        """Shapely union of every static obstacle, the bitmap's occupied cells included."""
+        return obstacle_union([self.static_geometry(o) for o in self.static_obstacles],
+                              self.map.grid if self.map is not None else None)
+
+    def is_free(self, x: float, y: float, radius: float = 0.0) -> bool:
+        """True when a disk of ``radius`` at (x, y) lies inside the world and off static obstacles."""
+        w, h = self.size
+        if self.border and not (radius <= x <= w - radius and radius <= y <= h - radius):
+            return False
+        geom = self.obstacle_geometry
+        if radius <= 0.0:
+            return not bool(shapely.intersects_xy(geom, x, y))
+        return not shapely.Point(x, y).buffer(radius, quad_segs=16).intersects(geom)
+
+
+def obstacle_union(polygons: list[Polygon], grid: OccupancyGrid | None) -> Any:
+    """Shapely union of obstacle polygons and a bitmap's occupied cells (as its rectangles)."""
+    parts = list(polygons)
+    if grid is not None:
+        res, (ox, oy) = grid.resolution, grid.origin
+        parts.extend(box(ox + a * res, oy + b * res, ox + c * res, oy + d * res)
+                     for a, b, c, d in grid_rectangles(grid.cells).tolist())
+    return shapely.union_all(parts) if parts else Polygon()
+
+
+def world_schema() -> Build:
+    """The ``world:`` section (or a world file): a :class:`WorldSpec`."""
+    return Build(Mapping({
+        "name": Field(Str(), None),
+        "description": Field(Str(), None),
+        "size": Field(Vec(2, Number(gt=0)), doc="[w, h] m; lower-left corner at (0, 0)"),
+        "border": Field(Bool(), DEFAULTS["border"]),
+        "border_thickness": Field(Number(gt=0), DEFAULTS["border_thickness"]),
+        "map": Field(Build(Either((FilePath(), MAP_SCHEMA), "a path to a ROS map YAML or an inline map"),
+                           MapSpec.build), None),
+        "obstacles": Field(ListOf(Build(ShapeOf(OBSTACLE_FIELDS, "obstacle type"), ObstacleSpec.build)), []),
+        "zones": Field(ListOf(Build(ShapeOf(ZONE_FIELDS, "zone type"), ZoneSpec.build)), []),
+    }, name="world"), WorldSpec.build)
