@@ -326,7 +326,8 @@ def test_culled_casts_are_bit_identical_to_testing_every_body(backend, seed, n_r
     """Random robots (disks and polygons, some overlapping, crowded into a square of side
     ``crowd``) and movable objects: casting against the indexed moving geometry gives
     exactly (bit for bit, every field) the hits of testing every robot and object, from
-    origins anywhere (inside robots too), each ray ignoring a random robot."""
+    origins anywhere (inside robots too), each ray ignoring a random robot; so does
+    sweeping the primitives of a one-origin scan (``fan``) instead of marching its rays."""
     rng = np.random.default_rng(seed)
     world = _moving_world(rng, n_movables)
     robots = _robots(rng, n_robots)
@@ -348,11 +349,12 @@ def test_culled_casts_are_bit_identical_to_testing_every_body(backend, seed, n_r
     d = np.column_stack([np.cos(ang), np.sin(ang)])
     rmax = rng.uniform(0.1, 25.0, n)
     excl = rng.integers(-1, max(n_robots, 1), n)
-    for o, r in ((origins, rmax), (origins[0], 10.0)):           # many origins; one lidar-like origin
-        a = caster.cast(o, d, r, excl, dynamic=dyn)
-        b = caster.cast(o, d, r, excl, dynamic=culled)
-        for field in RayHits._fields:
-            np.testing.assert_array_equal(getattr(b, field), getattr(a, field), err_msg=field)
+    for o, r in ((origins, rmax), (origins[0], 10.0), (origins[-1], rmax)):   # many origins; one (a scan)
+        a = caster.cast(o, d, r, excl, dynamic=dyn, fan=False)   # every ray marched, every body tested
+        for fan in (None, True, False):
+            b = caster.cast(o, d, r, excl, dynamic=culled, fan=fan)
+            for field in RayHits._fields:
+                np.testing.assert_array_equal(getattr(b, field), getattr(a, field), err_msg=f"{field} fan={fan}")
 
 
 def test_bodies_place_every_outline_as_one_body_alone_would():
@@ -438,3 +440,58 @@ def test_every_primitive_is_listed_in_every_cell_it_touches(seed, n_robots, fine
             need_s = set(np.flatnonzero(shapely.intersects(lines, shrunk)).tolist())
             need_c = set(np.flatnonzero(shapely.intersects(rims, shrunk)).tolist()) if len(circ) else set()
             assert need_s <= listed_s and need_c <= listed_c, c
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+@settings(max_examples=20, deadline=None)
+@given(seed=st.integers(0, 2 ** 32 - 1), n_casts=st.integers(1, 40), n_robots=st.integers(0, 60))
+def test_a_batch_of_casts_gives_each_cast_its_own_hits(backend, seed, n_casts, n_robots):
+    """``cast_many`` (what a frame does with every range sensor due in a step) returns, for
+    each cast, bit for bit what casting it alone returns: one-origin scans of many rays
+    (swept), few rays, and rings with one origin per ray (marched), each with its own range
+    and excluded robot."""
+    rng = np.random.default_rng(seed)
+    world = _moving_world(rng, 5)
+    robots = _robots(rng, n_robots)
+    poses = [(m.body.position.x, m.body.position.y, m.body.angle) for m in world.movables]
+    poses += [(float(rng.uniform(0, 20)), float(rng.uniform(0, 15)), float(rng.uniform(-4, 4))) for _ in robots]
+    caster = RayCaster(world, backend)
+    bodies = Bodies(world.movables, robots)
+    dyn = caster.index(bodies.geometry(poses))
+    casts = []
+    for _ in range(n_casts):
+        k = int(rng.choice([1, 5, 40, 360]))
+        ang = np.sort(rng.uniform(-math.pi, math.pi, k)) if rng.random() < 0.5 else \
+            rng.uniform(-3, 3) + 2 * math.pi * np.arange(k) / k
+        d = np.column_stack([np.cos(ang), np.sin(ang)])
+        o = rng.uniform([0, 0], [20, 15]) if rng.random() < 0.7 else rng.uniform([0, 0], [20, 15], (k, 2))
+        casts.append((o, d, float(rng.uniform(0.5, 12)), int(rng.integers(-1, max(n_robots, 1)))))
+    together = caster.cast_many(casts, dyn)
+    assert len(together) == len(casts)
+    for (o, d, rmax, excl), hits in zip(casts, together):
+        alone = caster.cast(o, d, rmax, excl, dynamic=dyn)
+        for field in RayHits._fields:
+            np.testing.assert_array_equal(getattr(hits, field), getattr(alone, field), err_msg=field)
+
+
+def test_the_frame_batches_the_range_sensors_due_in_a_step():
+    """A frame serves each due range sensor its rays' hits from one batch: the same readings
+    as casting each sensor's rays alone; an extra sample in the same frame casts alone."""
+    sensors = ("[{name: lidar, type: lidar, beams: 90, range: [0.05, 5]}, {name: sonar, type: sonar, count: 3, "
+               "end_deg: 90, ring_radius: 0.1}, {name: ir, type: ir}, {name: slow, type: lidar, beams: 8, rate: 2}]")
+    sim = arena.load_text(ROBOTS_YAML.replace("sensors: [{name: lidar, type: lidar, beams: 360, range: [0.05, 10]}]",
+                                              f"sensors: {sensors}"))
+    for _ in range(10):
+        sim.step()
+    frame, robot = sim.frame, sim.robots[0]
+    for sensor in robot.sensors:
+        origins, dirs = sensor.rays(frame)
+        alone = frame.cast(origins, dirs, sensor.range_max, sensor.index)
+        fresh = frame.hits(sensor)                       # not from the step's batch any more: cast alone
+        np.testing.assert_array_equal(fresh.ranges, alone.ranges)
+    frame.update(frame.t, 20, frame.poses)               # a step when the 2 Hz lidar is not due
+    batch = {s.name: frame.hits(s).ranges for s in robot.sensors}
+    assert frame._batch_serial == frame._serial and set(batch) == {"lidar", "sonar", "ir", "slow"}
+    for sensor in robot.sensors:
+        origins, dirs = sensor.rays(frame)
+        np.testing.assert_array_equal(batch[sensor.name], frame.cast(origins, dirs, sensor.range_max, sensor.index).ranges)

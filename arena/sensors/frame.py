@@ -10,7 +10,10 @@ contacts, which are the sensor's hardware); they never reach back into the simul
 Ray casts through :meth:`SensingFrame.cast` see the static map, the movable objects and
 every robot but the caster's own; the moving geometry is indexed in a bucket grid, so a
 ray's cost does not grow with the number of robots, and the hits are bit for bit those
-of testing every robot and object (see :mod:`arena.sensors.raycast`).
+of testing every robot and object (see :mod:`arena.sensors.raycast`). Range sensors
+(anything with ``rays(frame)``, ``range_max`` and ``index``) get theirs from
+:meth:`SensingFrame.hits`: on the first request in a step the frame casts the rays of every
+range sensor due that step in one batch, so the per-cast overhead is paid once per step.
 
 >>> import arena
 >>> sim = arena.load_text('''
@@ -59,8 +62,12 @@ class SensingFrame:
 
     def __init__(self, world: "World", robots: Sequence[Any]) -> None:
         """``robots``: the simulation's robots; the frame reads their ``index``, ``name``,
-        ``team`` and pymunk ``shape`` (fixed for the run), never their state."""
+        ``team``, pymunk ``shape`` and ``sensors`` (fixed for the run), never their state."""
         self.world = world
+        #: the range sensors (``rays``), batched by :meth:`hits`
+        self._ray_sensors = [s for r in robots for s in r.sensors if callable(getattr(s, "rays", None))]
+        self._batch: dict[int, RayHits] = {}
+        self._batch_serial = -1
         self.robot_names: tuple[str, ...] = tuple(r.name for r in robots)
         self.robot_teams: tuple[str | None, ...] = tuple(getattr(r, "team", None) for r in robots)
         self._robots = tuple(robots)
@@ -118,6 +125,32 @@ class SensingFrame:
         :meth:`~arena.sensors.raycast.RayCaster.cast` for the arguments and result."""
         dynamic = self.dynamic
         return self._caster.cast(origins, directions, max_range, exclude_robot, dynamic=dynamic)  # type: ignore[union-attr]
+
+    def hits(self, sensor: Any) -> RayHits:
+        """The hits of ``sensor.rays(self)`` (up to ``sensor.range_max``, ignoring robot
+        ``sensor.index``): from this step's batch of every range sensor due now (each
+        sensor's batch entry serves one sample), else cast alone."""
+        if self._batch_serial != self._serial:
+            self._cast_due()
+        hits = self._batch.pop(id(sensor), None)
+        if hits is None:
+            origins, directions = sensor.rays(self)
+            return self.cast(origins, directions, sensor.range_max, sensor.index)
+        return hits
+
+    def _cast_due(self) -> None:
+        self._batch_serial = self._serial
+        self._batch = {}
+        due = [s for s in self._ray_sensors if self.step % s.period_steps == 0]
+        if not due:
+            return
+        casts = []
+        for sensor in due:
+            origins, directions = sensor.rays(self)
+            casts.append((origins, directions, sensor.range_max, sensor.index))
+        dynamic = self.dynamic
+        hits = self._caster.cast_many(casts, dynamic)  # type: ignore[union-attr]
+        self._batch = {id(sensor): h for sensor, h in zip(due, hits)}
 
     def robot_pose_array(self) -> np.ndarray:
         """The robots' poses as an ``(N, 3)`` array (a new array each call)."""

@@ -72,10 +72,11 @@ class RangeSensor(Sensor):
         self.range_min, self.range_max = (float(v) for v in params["range"])
         self.noise = params["noise"]
 
-    def cast(self, frame: Any, origins: np.ndarray, angles: np.ndarray):
-        """Cast rays at world ``angles`` from ``origins`` up to ``range_max``."""
-        dirs = np.column_stack([np.cos(angles), np.sin(angles)])
-        return frame.cast(origins, dirs, self.range_max, exclude_robot=self.index)
+    def rays(self, frame: Any) -> tuple[np.ndarray, np.ndarray]:
+        """``(origins, directions)`` of this sample's rays in the world: one ``(2,)`` origin
+        or one per ray, ``(R, 2)`` directions; the frame casts them (see
+        :meth:`~arena.sensors.frame.SensingFrame.hits`)."""
+        raise NotImplementedError
 
     def finish(self, ranges: np.ndarray) -> np.ndarray:
         """Noise, then limits: hits nearer than ``range_min`` read ``range_min``; beyond
@@ -130,14 +131,17 @@ class Lidar(RangeSensor):
         self._unit = np.column_stack([np.cos(self.rel_angles), np.sin(self.rel_angles)])
         self._ux, self._uy = self._unit[:, 0].copy(), self._unit[:, 1].copy()
 
-    def sample(self, frame: Any) -> Scan:
+    def rays(self, frame: Any) -> tuple[np.ndarray, np.ndarray]:
         x, y, th = self.mount_pose(frame)
         c, s = math.cos(th), math.sin(th)
         ux, uy = self._ux, self._uy   # beam directions in the sensor frame, rotated to the world
         dirs = np.empty((len(ux), 2))
         np.subtract(c * ux, s * uy, out=dirs[:, 0])
         np.add(s * ux, c * uy, out=dirs[:, 1])
-        hits = frame.cast(np.array([x, y]), dirs, self.range_max, exclude_robot=self.index)
+        return np.array([x, y]), dirs
+
+    def sample(self, frame: Any) -> Scan:
+        hits = frame.hits(self)
         return Scan(self.finish(hits.ranges), self.angle_min, self.angle_increment,
                     self.range_min, self.range_max)
 
@@ -184,7 +188,7 @@ class Sonar(RangeSensor):
         self.cos_max_incidence = math.cos(params["max_incidence"])
         self.ring_radius = params["ring_radius"]
 
-    def sample(self, frame: Any) -> Range:
+    def rays(self, frame: Any) -> tuple[np.ndarray, np.ndarray]:
         x, y, th = self.mount_pose(frame)
         heads = th + self.angles                                   # (count,)
         ox = x + self.ring_radius * np.cos(heads)
@@ -192,7 +196,14 @@ class Sonar(RangeSensor):
         n = len(self.offsets)
         origins = np.column_stack([np.repeat(ox, n), np.repeat(oy, n)])
         angles = (heads[:, None] + self.offsets[None, :]).ravel()
-        hits = self.cast(frame, origins, angles)
+        self._angles = angles   # for the incidence test of the sample these rays serve
+        return origins, np.column_stack([np.cos(angles), np.sin(angles)])
+
+    def sample(self, frame: Any) -> Range:
+        hits = frame.hits(self)
+        angles = self._angles
+        heads = self.angles
+        n = len(self.offsets)
         # incidence: angle between the reversed ray and the surface normal
         cos_inc = -(np.cos(angles) * hits.normals[:, 0] + np.sin(angles) * hits.normals[:, 1])
         echo = np.where(cos_inc >= self.cos_max_incidence - 1e-12, hits.ranges, np.inf)
@@ -314,10 +325,13 @@ class IR(RangeSensor):
         d = sharp_distance(v, self.k, self.d0, self.v0)
         return np.where(np.asarray(v) > floor, np.minimum(d, self.range_max), np.inf)
 
-    def sample(self, frame: Any) -> Range:
+    def rays(self, frame: Any) -> tuple[np.ndarray, np.ndarray]:
         x, y, th = self.mount_pose(frame)
-        angle = th + self.servo.angle
-        hits = self.cast(frame, np.array([x, y]), np.array([angle]))
+        angle = np.array([th + self.servo.angle])
+        return np.array([x, y]), np.column_stack([np.cos(angle), np.sin(angle)])
+
+    def sample(self, frame: Any) -> Range:
+        hits = frame.hits(self)
         d = apply_range_noise(hits.ranges, self.noise, self.rng)
         body_angle = np.array([self.mount[2] + self.servo.angle])
         if self.params["output"] == "voltage":

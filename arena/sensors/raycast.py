@@ -44,6 +44,12 @@ __all__ = ["RayCaster", "RayHits", "Dynamic", "Bodies", "raycaster", "NONE", "ST
 NONE, STATIC, MOVABLE, ROBOT = 0, 1, 2, 3
 #: moving geometry of at most this many primitives is tested in full rather than indexed
 INDEX_MIN = 24
+#: casts of at least this many rays from one origin sweep primitives instead of marching rays,
+#: unless more than FAN_REACH primitives per ray are within reach
+FAN_MIN = 32
+FAN_REACH = 0.5
+#: rays per kernel call of RayCaster.cast_many
+BATCH_RAYS = 8192
 KIND_NAMES = ("none", "static", "movable", "robot")
 
 # primitive families, in tie-breaking order
@@ -390,29 +396,314 @@ if HAVE_NUMBA:
     _nb_march_dynamic = _make_march(2, True)
 
     @_jit
+    def _nb_pseudo_angle(x, y):
+        """A monotone stand-in for ``atan2(y, x)`` without trigonometry (the "diamond angle"):
+        0 at +x, rising counter-clockwise to 4; opposite directions differ by exactly 2;
+        its slope is between 1/2 and 1 per radian. NaN for (0, 0)."""
+        if y >= 0.0:
+            if x >= 0.0:
+                return y / (x + y)
+            return 1.0 - x / (-x + y)
+        if x < 0.0:
+            return 2.0 - y / (-x - y)
+        return 3.0 + x / (x - y)
+
+    @_jit
+    def _nb_bisect(a, x, right):
+        """``np.searchsorted(a, x, side="right" if right else "left")`` for a sorted ``a``."""
+        lo = 0
+        hi = a.shape[0]
+        while lo < hi:
+            mid = (lo + hi) >> 1
+            if a[mid] < x or (right and a[mid] == x):
+                lo = mid + 1
+            else:
+                hi = mid
+        return lo
+
+    @_jit
+    def _nb_by_value(idx, value):
+        """``idx`` ordered by ``value[idx]`` (insertion sort when short: no allocation)."""
+        if idx.shape[0] > 48:
+            return idx[np.argsort(value[idx])]
+        for i in range(1, idx.shape[0]):
+            k = idx[i]
+            v = value[k]
+            j = i - 1
+            while j >= 0 and value[idx[j]] > v:
+                idx[j + 1] = idx[j]
+                j -= 1
+            idx[j + 1] = k
+        return idx
+
+    @_jit
+    def _nb_in_reach(start, px, py, tm, gx0, gy0, h, nx, ny):
+        """How many items (with repeats) the grid cells that the box ``(px, py) ± tm`` touches hold."""
+        if nx == 0:
+            return 0
+        xl, xh = max(px - tm, gx0), min(px + tm, gx0 + nx * h)
+        yl, yh = max(py - tm, gy0), min(py + tm, gy0 + ny * h)
+        if xl > xh or yl > yh:
+            return 0
+        ix0 = max(0, int(math.floor((xl - gx0) / h)))
+        ix1 = min(nx - 1, int(math.floor((xh - gx0) / h)))
+        iy0 = max(0, int(math.floor((yl - gy0) / h)))
+        iy1 = min(ny - 1, int(math.floor((yh - gy0) / h)))
+        count = 0
+        for iy in range(iy0, iy1 + 1):
+            count += start[iy * nx + ix1 + 1] - start[iy * nx + ix0]
+        return count
+
+    @_jit
+    def _nb_gather(keys, nk, px, py, tm, start, split, items, gx0, gy0, h, nx, ny, fam0, seen):
+        """Append ``index * 4 + family`` of every primitive in the grid cells that the box
+        ``(px, py) ± tm`` touches to ``keys[nk:]``, each once (``seen``: a zeroed mark per
+        segment, then per circle); returns the new count (``keys`` grows)."""
+        if nx == 0:
+            return keys, nk
+        gx1 = gx0 + nx * h
+        gy1 = gy0 + ny * h
+        xl, xh = max(px - tm, gx0), min(px + tm, gx1)
+        yl, yh = max(py - tm, gy0), min(py + tm, gy1)
+        if xl > xh or yl > yh:
+            return keys, nk
+        ix0 = max(0, int(math.floor((xl - gx0) / h)))
+        ix1 = min(nx - 1, int(math.floor((xh - gx0) / h)))
+        iy0 = max(0, int(math.floor((yl - gy0) / h)))
+        iy1 = min(ny - 1, int(math.floor((yh - gy0) / h)))
+        need = nk
+        for iy in range(iy0, iy1 + 1):
+            need += start[iy * nx + ix1 + 1] - start[iy * nx + ix0]
+        if need > keys.shape[0]:
+            grown = np.empty(max(need, 2 * keys.shape[0]), dtype=np.int64)
+            grown[:nk] = keys[:nk]
+            keys = grown
+        last = seen.shape[0] - 1      # marks: segment j at j, circle j at last - j
+        for iy in range(iy0, iy1 + 1):
+            for cell in range(iy * nx + ix0, iy * nx + ix1 + 1):
+                for k in range(start[cell], split[cell]):
+                    j = items[k]
+                    if not seen[j]:
+                        seen[j] = True
+                        keys[nk] = np.int64(j) * 4 + fam0
+                        nk += 1
+                for k in range(split[cell], start[cell + 1]):
+                    j = items[k]
+                    if not seen[last - j]:
+                        seen[last - j] = True
+                        keys[nk] = np.int64(j) * 4 + fam0 + 1
+                        nk += 1
+        return keys, nk
+
+    @_jit
+    def _nb_fan(px, py, dx, dy, tmax, excl, seg, circ, start, split, items, gx0, gy0, h, nx, ny,
+                dseg, dseg_kind, dseg_id, dcirc, dcirc_kind, dcirc_id, indexed, dstart, dsplit, ditems,
+                dgx0, dgy0, dh, dnx, dny, reach_max, out_t, out_p, out_i):
+        """Nearest hits of rays from one origin (a lidar scan), the same as marching each
+        ray but sweeping the primitives instead: every primitive within the longest ray's
+        reach is turned into the arc of directions that can meet it (padded, so rounding
+        never drops a ray the test would accept) and tested only against the rays in its
+        arc, nearest primitives first, skipping rays that already hit something nearer.
+        Returns False (and does nothing) when more than ``reach_max`` primitives per ray are
+        in reach: marching the rays is then the cheaper way."""
+        n = dx.shape[0]
+        tm_all = 0.0
+        for r in range(n):
+            if tmax[r] > tm_all:
+                tm_all = tmax[r]
+        reach = _nb_in_reach(start, px, py, tm_all, gx0, gy0, h, nx, ny)
+        if indexed:
+            reach += _nb_in_reach(dstart, px, py, tm_all, dgx0, dgy0, dh, dnx, dny)
+        else:
+            reach += dseg.shape[0] + dcirc.shape[0]
+        if reach > reach_max * n:
+            return False
+        # rays by direction (pseudo-angle; a direction that is not a number meets nothing)
+        ang = np.empty(n)
+        ray = np.empty(n, dtype=np.int64)
+        m = 0
+        for r in range(n):
+            a = _nb_pseudo_angle(dx[r], dy[r])
+            if a == a:
+                ang[m] = a
+                ray[m] = r
+                m += 1
+        # a scan's beams come in order around the circle: then a rotation sorts them
+        drops = 0
+        first = 0
+        for q in range(1, m):
+            if ang[q] < ang[q - 1]:
+                drops += 1
+                first = q
+        if drops == 0 or (drops == 1 and ang[m - 1] <= ang[0]):
+            order = (np.arange(m) + first) % m
+        else:
+            order = np.argsort(ang[:m])
+        sang = ang[:m][order]
+        sray = ray[:m][order]
+        # candidates: the cells within reach of both grids (or every moving primitive)
+        keys = np.empty(64, dtype=np.int64)
+        keys, nk = _nb_gather(keys, 0, px, py, tm_all, start, split, items, gx0, gy0, h, nx, ny, 0,
+                              np.zeros(seg.shape[0] + circ.shape[0], dtype=np.bool_))
+        if indexed:
+            keys, nk = _nb_gather(keys, nk, px, py, tm_all, dstart, dsplit, ditems, dgx0, dgy0, dh, dnx, dny, 2,
+                                  np.zeros(dseg.shape[0] + dcirc.shape[0], dtype=np.bool_))
+        else:
+            extra = dseg.shape[0] + dcirc.shape[0]
+            if nk + extra > keys.shape[0]:
+                grown = np.empty(nk + extra, dtype=np.int64)
+                grown[:nk] = keys[:nk]
+                keys = grown
+            for j in range(dseg.shape[0]):
+                keys[nk] = j * 4 + 2
+                nk += 1
+            for j in range(dcirc.shape[0]):
+                keys[nk] = j * 4 + 3
+                nk += 1
+        nc = nk
+        dmin = np.empty(nc)
+        lo = np.empty(nc)
+        hi = np.empty(nc)
+        pads = np.empty(nc)
+        full = np.zeros(nc, dtype=np.bool_)
+        live = np.zeros(nc, dtype=np.bool_)
+        for k in range(nc):
+            fam = keys[k] & 3
+            j = keys[k] >> 2
+            if fam == 0 or fam == 2:
+                if fam == 0:
+                    x0, y0, x1, y1 = seg[j, 0], seg[j, 1], seg[j, 2], seg[j, 3]
+                else:
+                    x0, y0, x1, y1 = dseg[j, 0], dseg[j, 1], dseg[j, 2], dseg[j, 3]
+                cs = max(max(max(abs(x0), abs(y0)), max(abs(x1), abs(y1))), max(max(abs(px), abs(py)), 1.0))
+                ex, ey = x1 - x0, y1 - y0
+                ll = ex * ex + ey * ey
+                u = ((px - x0) * ex + (py - y0) * ey) / ll if ll > 0.0 else 0.0
+                u = min(1.0, max(0.0, u))
+                d = math.hypot(x0 + u * ex - px, y0 + u * ey - py)
+                if d > tm_all + 1e-9 * cs:
+                    continue
+                a0 = _nb_pseudo_angle(x0 - px, y0 - py)
+                da = _nb_pseudo_angle(x1 - px, y1 - py) - a0
+                if da > 2.0:
+                    da -= 4.0
+                elif da < -2.0:
+                    da += 4.0
+                full[k] = d < 1e-6 * cs or abs(da) > 2.0 - 1e-5
+                lo[k] = min(a0, a0 + da) - 2e-6
+                hi[k] = max(a0, a0 + da) + 2e-6
+            else:
+                if fam == 1:
+                    cx, cy, rr = circ[j, 0], circ[j, 1], circ[j, 2]
+                else:
+                    cx, cy, rr = dcirc[j, 0], dcirc[j, 1], dcirc[j, 2]
+                cs = max(max(abs(cx) + rr, abs(cy) + rr), max(max(abs(px), abs(py)), 1.0))
+                dc = math.hypot(cx - px, cy - py)
+                if dc < rr * (1.0 - 1e-9):
+                    continue            # a ray from inside a circle never meets it
+                d = max(0.0, dc - rr)
+                if d > tm_all + 1e-9 * cs:
+                    continue
+                full[k] = d < 1e-6 * cs
+                if not full[k]:   # the arc between the two tangents (each the centre turned by asin(r/dc))
+                    vx, vy = cx - px, cy - py
+                    sn = min(1.0, rr / dc)
+                    cn = math.sqrt(max(0.0, 1.0 - sn * sn))
+                    a0 = _nb_pseudo_angle(vx * cn + vy * sn, -vx * sn + vy * cn)
+                    da = _nb_pseudo_angle(vx * cn - vy * sn, vx * sn + vy * cn) - a0
+                    if da < 0.0:
+                        da += 4.0
+                    lo[k] = a0 - 2e-6
+                    hi[k] = a0 + da + 2e-6
+            dmin[k] = d
+            pads[k] = 1e-9 * cs
+            live[k] = True
+        cands = np.flatnonzero(live)
+        cands = _nb_by_value(cands, dmin)
+        for k in cands:
+            fam = keys[k] & 3
+            j = keys[k] >> 2
+            near = dmin[k] - pads[k]
+            for part in range(2):
+                if full[k]:
+                    if part == 1:
+                        break
+                    a, b = 0, m
+                elif lo[k] < 0.0:
+                    if part == 0:
+                        a, b = _nb_bisect(sang, lo[k] + 4.0, False), m
+                    else:
+                        a, b = 0, _nb_bisect(sang, hi[k], True)
+                elif hi[k] > 4.0:
+                    if part == 0:
+                        a, b = _nb_bisect(sang, lo[k], False), m
+                    else:
+                        a, b = 0, _nb_bisect(sang, hi[k] - 4.0, True)
+                else:
+                    if part == 1:
+                        break
+                    a, b = _nb_bisect(sang, lo[k], False), _nb_bisect(sang, hi[k], True)
+                for q in range(a, b):
+                    r = sray[q]
+                    best = out_t[r]
+                    tm = tmax[r]
+                    if near > best or near > tm:
+                        continue
+                    if fam == 0:
+                        t = _nb_seg_t(px, py, dx[r], dy[r], seg[j, 0], seg[j, 1], seg[j, 2], seg[j, 3])
+                    elif fam == 1:
+                        t = _nb_circ_t(px, py, dx[r], dy[r], circ[j, 0], circ[j, 1], circ[j, 2])
+                    elif fam == 2:
+                        if dseg_kind[j] == 3 and dseg_id[j] == excl[r]:
+                            continue
+                        t = _nb_seg_t(px, py, dx[r], dy[r], dseg[j, 0], dseg[j, 1], dseg[j, 2], dseg[j, 3])
+                    else:
+                        if dcirc_kind[j] == 3 and dcirc_id[j] == excl[r]:
+                            continue
+                        t = _nb_circ_t(px, py, dx[r], dy[r], dcirc[j, 0], dcirc[j, 1], dcirc[j, 2])
+                    bp = out_p[r]
+                    if t <= tm and (t < best or (t == best and (fam < bp or (fam == bp and j < out_i[r])))):
+                        out_t[r] = t
+                        out_p[r] = fam
+                        out_i[r] = j
+        return True
+
+    @_jit
     def _nb_cast(ox, oy, dx, dy, tmax, excl,
                  seg, circ, start, split, items, gx0, gy0, h, nx, ny,
                  dseg, dseg_kind, dseg_id, dcirc, dcirc_kind, dcirc_id,
-                 indexed, dstart, dsplit, ditems, dgx0, dgy0, dh, dnx, dny,
+                 indexed, dstart, dsplit, ditems, dgx0, dgy0, dh, dnx, dny, bounds, fans, reach_max,
                  out_t, out_p, out_i, out_pt, out_n, out_kind, out_id):
+        """Nearest hits of a batch of casts: cast ``s`` is rays ``bounds[s]:bounds[s + 1]``,
+        swept from its one origin when ``fans[s]``, else marched ray by ray."""
         out_t[:] = np.inf
         out_p[:] = -1
         out_i[:] = -1
-        # the static map: march its bucket grid
-        if nx > 0:
-            _nb_march_static(ox, oy, dx, dy, tmax, excl, start, split, items, gx0, gy0, h, nx, ny, seg, circ,
-                             dseg_kind, dseg_id, dcirc_kind, dcirc_id, out_t, out_p, out_i)
-        # robots and movable objects: march their grid, or test every one
-        if indexed:
-            if dnx > 0:
-                _nb_march_dynamic(ox, oy, dx, dy, tmax, excl, dstart, dsplit, ditems, dgx0, dgy0, dh, dnx, dny,
-                                  dseg, dcirc, dseg_kind, dseg_id, dcirc_kind, dcirc_id, out_t, out_p, out_i)
-        for r in range(ox.shape[0]):
-            px, py, vx, vy, tm = ox[r], oy[r], dx[r], dy[r], tmax[r]
-            best = out_t[r]
-            bp = out_p[r]
-            bi = out_i[r]
-            if not indexed:
+        for sc in range(fans.shape[0]):
+            a, b = bounds[sc], bounds[sc + 1]
+            # one origin and few primitives in reach: sweep them (the same hits as marching)
+            if fans[sc] and _nb_fan(ox[a], oy[a], dx[a:b], dy[a:b], tmax[a:b], excl[a:b], seg, circ, start,
+                                    split, items, gx0, gy0, h, nx, ny, dseg, dseg_kind, dseg_id, dcirc,
+                                    dcirc_kind, dcirc_id, indexed, dstart, dsplit, ditems, dgx0, dgy0, dh,
+                                    dnx, dny, reach_max, out_t[a:b], out_p[a:b], out_i[a:b]):
+                continue
+            # the static map: march its bucket grid
+            if nx > 0:
+                _nb_march_static(ox[a:b], oy[a:b], dx[a:b], dy[a:b], tmax[a:b], excl[a:b], start, split, items,
+                                 gx0, gy0, h, nx, ny, seg, circ, dseg_kind, dseg_id, dcirc_kind, dcirc_id,
+                                 out_t[a:b], out_p[a:b], out_i[a:b])
+            # robots and movable objects: march their grid, or test every one
+            if indexed:
+                if dnx > 0:
+                    _nb_march_dynamic(ox[a:b], oy[a:b], dx[a:b], dy[a:b], tmax[a:b], excl[a:b], dstart, dsplit,
+                                      ditems, dgx0, dgy0, dh, dnx, dny, dseg, dcirc, dseg_kind, dseg_id,
+                                      dcirc_kind, dcirc_id, out_t[a:b], out_p[a:b], out_i[a:b])
+                continue
+            for r in range(a, b):
+                px, py, vx, vy, tm = ox[r], oy[r], dx[r], dy[r], tmax[r]
+                best = out_t[r]
+                bp = out_p[r]
+                bi = out_i[r]
                 for j in range(dseg.shape[0]):
                     if dseg_kind[j] == 3 and dseg_id[j] == excl[r]:
                         continue
@@ -429,9 +720,14 @@ if HAVE_NUMBA:
                         best = t
                         bp = 3
                         bi = j
-            out_t[r] = best
-            out_p[r] = bp
-            out_i[r] = bi
+                out_t[r] = best
+                out_p[r] = bp
+                out_i[r] = bi
+        for r in range(ox.shape[0]):
+            px, py, vx, vy = ox[r], oy[r], dx[r], dy[r]
+            best = out_t[r]
+            bp = out_p[r]
+            bi = out_i[r]
             if bp < 0:
                 out_pt[r, 0] = np.nan
                 out_pt[r, 1] = np.nan
@@ -725,7 +1021,7 @@ class RayCaster:
 
     # casting ---------------------------------------------------------------------------------
     def cast(self, origins: Any, directions: Any, max_range: Any, exclude_robot: Any = -1,
-             robots: Sequence[Any] = (), dynamic: Dynamic | None = None) -> RayHits:
+             robots: Sequence[Any] = (), dynamic: Dynamic | None = None, fan: bool | None = None) -> RayHits:
         """Cast rays; see :class:`RayHits` for the result.
 
         Args:
@@ -738,20 +1034,65 @@ class RayCaster:
             dynamic: the moving geometry to see instead (:class:`Dynamic`, e.g. a
                 :class:`~arena.sensors.frame.SensingFrame`'s, indexed or not); overrides
                 ``robots`` and the movable objects.
+            fan: numba backend, one origin: sweep the primitives in reach instead of
+                marching each ray (the same hits); default: with at least ``FAN_MIN`` rays
+                and at most ``FAN_REACH`` primitives per ray in reach; True: always.
         """
         d = np.asarray(directions, dtype=np.float64).reshape(-1, 2)
         n = len(d)
-        d0, d1 = d[:, 0], d[:, 1]
-        norm = np.hypot(d0, d1)
-        dx, dy = d0 / norm, d1 / norm
         o = np.asarray(origins, dtype=np.float64).reshape(-1, 2)
         if len(o) == 1:
             ox, oy = _per_ray(o[0, 0], n, np.float64), _per_ray(o[0, 1], n, np.float64)
         else:
             ox, oy = np.ascontiguousarray(o[:, 0]), np.ascontiguousarray(o[:, 1])
-        tmax = _per_ray(max_range, n, np.float64)
-        excl = _per_ray(exclude_robot, n, np.int64)
+        fans = np.array([(n >= FAN_MIN if fan is None else bool(fan)) and len(o) == 1])
         dyn = dynamic if dynamic is not None else self.dynamic(robots)
+        return self._run(ox, oy, d, _per_ray(max_range, n, np.float64), _per_ray(exclude_robot, n, np.int64),
+                         np.array([0, n], dtype=np.int64), fans, dyn, np.inf if fan else FAN_REACH)
+
+    def cast_many(self, casts: Sequence[tuple[Any, Any, float, int]], dynamic: Dynamic) -> list[RayHits]:
+        """Many casts in few calls: ``casts[k]`` is ``(origin or origins, directions,
+        max_range, exclude_robot)``; returns each cast's :class:`RayHits`, bit for bit what
+        :meth:`cast` gives it alone. Casts are grouped into batches of at most
+        ``BATCH_RAYS`` rays (small arrays stay in the allocator's reused memory)."""
+        out: list[RayHits] = []
+        i = 0
+        while i < len(casts):
+            j, rays = i, 0
+            while j < len(casts) and (j == i or rays + len(casts[j][1]) <= BATCH_RAYS):
+                rays += len(casts[j][1])
+                j += 1
+            hits = self._cast_batch(casts[i:j], dynamic)
+            a = 0
+            for c in casts[i:j]:
+                b = a + len(c[1])
+                out.append(RayHits(*(field[a:b] for field in hits)))
+                a = b
+            i = j
+        return out
+
+    def _cast_batch(self, casts: Sequence[tuple[Any, Any, float, int]], dynamic: Dynamic) -> RayHits:
+        counts = np.array([len(c[1]) for c in casts], dtype=np.int64)
+        bounds = np.zeros(len(casts) + 1, dtype=np.int64)
+        np.cumsum(counts, out=bounds[1:])
+        d = np.concatenate([c[1] for c in casts]).astype(np.float64, copy=False).reshape(-1, 2)
+        single = [np.ndim(c[0]) == 1 or len(c[0]) == 1 for c in casts]
+        if all(single):
+            origins = np.repeat(np.array([np.ravel(c[0]) for c in casts], dtype=np.float64), counts, axis=0)
+        else:
+            origins = np.concatenate([np.broadcast_to(np.reshape(c[0], (-1, 2)), (k, 2))
+                                      for c, k in zip(casts, counts)]).astype(np.float64, copy=False)
+        ox, oy = np.ascontiguousarray(origins[:, 0]), np.ascontiguousarray(origins[:, 1])
+        tmax = np.repeat(np.array([c[2] for c in casts], dtype=np.float64), counts)
+        excl = np.repeat(np.array([c[3] for c in casts], dtype=np.int64), counts)
+        fans = np.array(single, dtype=np.bool_) & (counts >= FAN_MIN)
+        return self._run(ox, oy, d, tmax, excl, bounds, fans, dynamic, FAN_REACH)
+
+    def _run(self, ox, oy, d, tmax, excl, bounds, fans, dyn: Dynamic, reach_max: float) -> RayHits:
+        n = len(d)
+        d0, d1 = d[:, 0], d[:, 1]
+        norm = np.hypot(d0, d1)
+        dx, dy = d0 / norm, d1 / norm
         if self.backend == "numba":
             t = np.empty(n)
             prim = np.empty(n, dtype=np.int64)
@@ -766,9 +1107,11 @@ class RayCaster:
                      g.start, g.split, g.items, g.gx0, g.gy0, g.h, g.nx, g.ny,
                      dyn.seg, dyn.seg_kind, dyn.seg_id, dyn.circ, dyn.circ_kind, dyn.circ_id,
                      dyn.grid is not None, dg.start, dg.split, dg.items, dg.gx0, dg.gy0, dg.h, dg.nx, dg.ny,
-                     t, prim, pid, points, normals, kinds, ids)
+                     bounds, fans, float(reach_max), t, prim, pid, points, normals, kinds, ids)
             return RayHits(t, points, normals, kinds, ids, prim, pid)
-        t, prim, pid = self._cast_numpy(ox, oy, dx, dy, tmax, excl, dyn)
+        parts = [self._cast_numpy(ox[a:b], oy[a:b], dx[a:b], dy[a:b], tmax[a:b], excl[a:b], dyn)
+                 for a, b in zip(bounds[:-1].tolist(), bounds[1:].tolist())]   # each cast culled to its box
+        t, prim, pid = (np.concatenate(v) for v in zip(*parts)) if len(parts) > 1 else parts[0]
         return self._finish(ox, oy, dx, dy, t, prim, pid, dyn)
 
     def _cast_numpy(self, ox, oy, dx, dy, tmax, excl, dyn):
