@@ -29,6 +29,9 @@ from ._bug import BugBase
 
 __all__ = ["Bug2"]
 
+_AWAY = 0.05     # [m] of boundary followed before a crossing counts as m != q_H
+_CLOSER = 0.02   # [m] d(m, goal) must be this much below d(q_H, goal)
+
 
 class Bug2(BugBase):
     """Bug 2 (McGough §4.3.2): leave the boundary where it meets the m-line closer to the
@@ -82,8 +85,12 @@ class Bug2(BugBase):
         self._last_side = side
         if not crossed or not (0.0 < along <= self.m_len + self.tol):
             return False
-        if math.hypot(pose.x - self.hit[0], pose.y - self.hit[1]) < self.tol:
+        # m != q_H: the robot has moved along the boundary since the hit (by arc length: a
+        # leave point may lie within centimetres of q_H where the m-line clips a corner)
+        if self.follower.arc_length < _AWAY:
             return False
-        if self.leave_rule == "closer" and self.goal_distance(pose) >= self.hit_dist - 0.5 * self.tol:
+        if self.leave_rule == "closer" and self.goal_distance(pose) >= self.hit_dist - _CLOSER:
+            return False
+        if self.leave_rule == "any" and math.hypot(pose.x - self.hit[0], pose.y - self.hit[1]) < self.tol:
             return False
         return self.free_towards_goal(pose)
