@@ -35,7 +35,7 @@ tangent (Pledge's "sum of turns").
 >>> [round(v, 6) for v in f.update((1.0, 0.0), touch)]   # wall ahead at x = 1.2: turn left
 [0.0, 1.0]
 >>> [round(v, 6) for v in f.update((1.0, 0.05), Bump((False,), (0.0,)))]  # lost it: orbit back
-[0.283614, 0.958941]
+[0.242536, 0.970143]
 """
 
 from __future__ import annotations
@@ -79,9 +79,11 @@ def guard_direction(direction: tuple[float, float], normals: np.ndarray,
     that share of its speed), or is the mean normal when no direction can (wedged).
 
     >>> guard_direction((1.0, 0.0), np.array([[-1.0, 0.0]]))     # a wall ahead: turn off it
-    (0.05, 0.998749)
-    >>> guard_direction((0.0, 1.0), np.array([[-1.0, 0.0]]))     # along it: unchanged
-    (0.0, 1.0)
+    (-0.05, -0.998749)
+    >>> guard_direction((0.0, 1.0), np.array([[-1.0, 0.0]]))     # along it: 3° off it
+    (-0.05, 0.998749)
+    >>> guard_direction((-1.0, 0.0), np.array([[-1.0, 0.0]]))    # away from it: unchanged
+    (-1.0, 0.0)
     """
     dx, dy = direction
     if len(normals) == 0:
@@ -91,7 +93,7 @@ def guard_direction(direction: tuple[float, float], normals: np.ndarray,
         k = int(np.argmin(dots))
         if dots[k] >= min_sine - 1e-9:
             return (round(dx, 6), round(dy, 6))
-        nx, ny = normals[k]
+        nx, ny = float(normals[k, 0]), float(normals[k, 1])
         # the unit vector at angle asin(min_sine) off the contact's tangent, on d's side
         tx, ty = -ny, nx
         if tx * dx + ty * dy < 0:
@@ -101,7 +103,7 @@ def guard_direction(direction: tuple[float, float], normals: np.ndarray,
     dots = normals[:, 0] * dx + normals[:, 1] * dy
     if dots.min() >= min_sine - 1e-9:
         return (round(dx, 6), round(dy, 6))
-    mx, my = normals.mean(axis=0)
+    mx, my = (float(v) for v in normals.mean(axis=0))
     m = math.hypot(mx, my)
     return (mx / m, my / m) if m > 1e-9 else (0.0, 0.0)
 
@@ -374,7 +376,13 @@ class BoundaryFollower:
             k = int(ks[np.argmin(d[ks])])
             nx, ny = float(u[k, 0]), float(u[k, 1])
             tx, ty = -s * ny, s * nx
-            err = max(-1.5, min(1.5, self.gain * ((R + keep) - float(d[k]))))  # > 0: too close
+            want = R + keep
+            if not side.all():
+                # a passage narrower than twice the distance kept: keep to its middle
+                d_other = float(d[~side].min())
+                if d_other + float(d[k]) < 2.0 * want:
+                    want = 0.5 * (d_other + float(d[k]))
+            err = max(-1.5, min(1.5, self.gain * (want - float(d[k]))))  # > 0: too close
             dx, dy = tx + err * nx, ty + err * ny
             self.contact = (float(pts[k, 0]), float(pts[k, 1]))
         self.normal = (nx, ny)

@@ -90,6 +90,6 @@ class Bug1(BugBase):
     def navigate(self, obs: arena.Observation, pose: Pose) -> Any:
         command = super().navigate(obs, pose)
         if getattr(self, "_unreachable", False):
-            return arena.Done("unreachable", "Bug1: moving towards the goal from the closest "
-                                             "boundary point enters the obstacle")
+            return arena.Done("unreachable", f"{type(self).__name__}: moving towards the goal from the "
+                                             "closest boundary point enters the obstacle")
         return command

@@ -47,9 +47,52 @@ import numpy as np
 import arena
 from arena.geometry import Pose
 
+from ._boundary import BoundaryFollower
 from ._nav import NavController
 
 __all__ = ["TangentBug", "discontinuities"]
+
+
+def _fill_dropouts(ranges: np.ndarray, delta: float, wrap: bool) -> np.ndarray:
+    """Ranges with single and double missing beams (inf between two finite neighbours that
+    agree within ``delta``: a dropout, not a gap) filled by the mean of the neighbours.
+
+    >>> _fill_dropouts(np.array([2.0, np.inf, 2.1, np.inf, np.inf, 5.0]), 0.4, False).tolist()
+    [2.0, 2.05, 2.1, inf, inf, 5.0]
+    """
+    r = ranges.copy()
+    n = len(r)
+    if n < 4:
+        return r
+    bad = ~np.isfinite(r)
+    if not bad.any() or bad.all():
+        return r
+    fin = np.where(bad, np.nan, r)
+    for gap in (1, 2):
+        before, after = np.roll(fin, 1), np.roll(fin, -gap)   # r[k - 1], r[k + gap]
+        run = bad.copy()
+        for j in range(1, gap):
+            run &= np.roll(bad, -j)
+        with np.errstate(invalid="ignore"):
+            ok = run & (np.abs(before - after) < delta)
+        if not wrap:
+            ok[:1] = False
+            ok[n - gap:] = False
+        for k in np.nonzero(ok)[0].tolist():
+            for j in range(gap):
+                r[(k + j) % n] = 0.5 * (before[k] + after[k])
+    return r
+    for gap in (1, 2):
+        for k in np.nonzero(bad)[0].tolist():
+            a, b = k - 1, k + gap
+            if not wrap and (a < 0 or b >= n):
+                continue
+            a, b = a % n, b % n
+            if all(bad[(k + j) % n] for j in range(gap)) and np.isfinite(r[a]) and np.isfinite(r[b]) \
+                    and abs(r[a] - r[b]) < delta:
+                for j in range(gap):
+                    r[(k + j) % n] = 0.5 * (r[a] + r[b])
+    return r
 
 
 def discontinuities(ranges: np.ndarray, delta: float, wrap: bool = True) -> list[tuple[int, int]]:
@@ -85,8 +128,9 @@ class TangentBug(NavController):
 
     def __init__(self, *, range: float | None = None, delta: float = 0.4, margin: float = 0.12,
                  follow_distance: float | None = None, epsilon: float = 0.1, leave_to: str = "reach",
-                 lidar_sensor: str | None = None, **params: Any) -> None:
+                 max_stalls: int = 40, lidar_sensor: str | None = None, **params: Any) -> None:
         super().__init__(**params)
+        self.max_stalls = int(max_stalls)
         if leave_to not in ("reach", "heuristic"):
             raise arena.ControllerError(f"TangentBug: leave_to must be 'reach' or 'heuristic', got {leave_to!r}")
         self.leave_to = leave_to
@@ -102,9 +146,13 @@ class TangentBug(NavController):
         self.wrap = spec.get("fov", 2 * math.pi) >= 2 * math.pi - 1e-6
         self.clear = robot.radius + self.margin
         self.follow_distance = self.follow_param or robot.radius + 0.3
+        bump = next((n for n, sp in robot.sensors.items() if sp["type"] == "bump_ring"), None)
+        self.use_sense(bump, self.lidar_name, range_look=self.follow_distance + 1.0)
+        self.follower = BoundaryFollower(1, robot.radius, range_gap=self.follow_distance - robot.radius,
+                                         sense=self.sense)
         self.mode = "motion_to_goal"
         self.h_best = math.inf
-        self.follow_starts: list[tuple[float, float]] = []
+        self.follow_starts: list[tuple[tuple[float, float], float, int]] = []
         self.chosen: tuple[float, float] | None = None
         self.heading_side: int | None = None
         self.odometer = 0.0
@@ -115,7 +163,7 @@ class TangentBug(NavController):
 
     # sensing --------------------------------------------------------------------------------
     def _points(self, scan: Any, pose: Pose) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        ranges = np.asarray(scan.ranges, dtype=float)
+        ranges = _fill_dropouts(np.asarray(scan.ranges, dtype=float), self.delta, self.wrap)
         ranges = np.where(ranges < self.R, ranges, np.inf)
         ang = pose.theta + scan.angle_min + scan.angle_increment * np.arange(len(ranges))
         finite = np.isfinite(ranges)
@@ -126,11 +174,15 @@ class TangentBug(NavController):
     def _free_length(self, pose: Pose, pts: np.ndarray, finite: np.ndarray, heading: float,
                      length: float) -> float:
         """How far the robot can go along ``heading`` (up to ``length``) before a range point
-        comes within the clearance of its centre line."""
+        comes within the clearance of its centre line (none, when it touches something that
+        way)."""
+        ux, uy = math.cos(heading), math.sin(heading)
+        if self._contacts is not None and len(self._contacts) and \
+                float((self._contacts @ np.array([ux, uy])).min()) < -0.05:
+            return 0.0
         if not finite.any():
             return length
         d = pts[finite] - (pose.x, pose.y)
-        ux, uy = math.cos(heading), math.sin(heading)
         along = d[:, 0] * ux + d[:, 1] * uy
         across = np.abs(-d[:, 0] * uy + d[:, 1] * ux)
         near = (across < self.clear) & (along > 0)
@@ -158,19 +210,18 @@ class TangentBug(NavController):
 
     def _motion_to_goal(self, pose, ranges, ang, pts, finite, d_goal, g_head, free, reach):
         if self.leave_target is not None:
-            if free < reach - 1e-9 and math.dist((pose.x, pose.y), self.leave_target) > 0.25:
+            lx, ly = self.leave_target
+            if free < reach - 1e-9 and math.dist((pose.x, pose.y), self.leave_target) > 0.25 and \
+                    not self._blocked(ranges, ang, math.atan2(ly - pose.y, lx - pose.x)):
                 return self.toward_point(self.leave_target, pose, slow_down=False)
             self.leave_target = None
         if free >= reach - 1e-9:
             self.h_best = min(self.h_best, d_goal)
             self.chosen = None
             return self.toward_point(self.goal, pose) if d_goal < 1.0 else self.toward(g_head, pose)
-        if finite.any() and self.odometer > 0.3:
-            k_near = int(np.argmin(ranges))
-            ahead = abs(math.remainder(ang[k_near] - pose.theta, 2 * math.pi)) < math.radians(60)
-            if ranges[k_near] < self.radius + 0.1 and ahead:
-                # §4.3.4: "once close enough [to the boundary] ... just switch to boundary following"
-                return self._switch(pose, pts, finite, g_head)
+        if self.odometer > 0.3 and self._blocked(ranges, ang, pose.theta):
+            # §4.3.4: "once close enough [to the boundary] ... just switch to boundary following"
+            return self._switch(pose, pts, finite, g_head, motion=pose.theta)
         cands = []
         for k, side in discontinuities(ranges, self.delta, self.wrap):
             o = pts[k]
@@ -203,14 +254,25 @@ class TangentBug(NavController):
                        heuristic=round(h, 4))
         self.chosen = (float(o[0]), float(o[1]))
         self.heading_side = side
+        if self.odometer > 0.3 and self._blocked(ranges, ang, aim):
+            return self._switch(pose, pts, finite, g_head, motion=aim)
         return self.toward(aim, pose)
 
-    def _switch(self, pose, pts, finite, g_head):
+    def _blocked(self, ranges: np.ndarray, ang: np.ndarray, heading: float) -> bool:
+        """Is the nearest boundary point within R + 0.1 of the robot and does moving along
+        ``heading`` close in on it (by more than 0.3 of the speed)?"""
+        if not np.isfinite(ranges).any():
+            return False
+        k = int(np.argmin(ranges))
+        if ranges[k] >= self.radius + 0.1:
+            return False
+        return math.cos(ang[k] - heading) > 0.3
+
+    def _switch(self, pose, pts, finite, g_head, motion: float | None = None):
         p = (pose.x, pose.y)
-        for q, odo in self.follow_starts:
-            if math.dist(p, q) < 0.5 and self.odometer - odo > 3.0:
-                return arena.Done("gave_up", "TangentBug: boundary following began here before (a cycle)")
-        self.follow_starts.append((p, self.odometer))
+        before = [side for q, odo, side in self.follow_starts if math.dist(p, q) < 0.5 and self.odometer - odo > 3.0]
+        if before and (self.leave_to == "heuristic" or len(before) > 1):
+            return arena.Done("gave_up", "TangentBug: boundary following began here before (a cycle)")
         self.follow_start = p
         self.away = False
         self.arc = 0.0
@@ -218,16 +280,27 @@ class TangentBug(NavController):
         self.d_followed = math.inf
         # follow in the direction we were turning: the obstacle on the side away from the gap
         c = pts[finite][np.argmin(np.linalg.norm(pts[finite] - p, axis=1))] if finite.any() else None
-        if getattr(self, "heading_side", None) is not None:
+        if motion is None and getattr(self, "heading_side", None) is not None:
             # we were rounding the obstacle towards the jump on that side: keep going that way
             self.side = -self.heading_side
         elif c is not None:
-            cross = math.cos(g_head) * (c[1] - p[1]) - math.sin(g_head) * (c[0] - p[0])
+            # blocked while moving along `motion` (or the goal direction): keep that direction
+            m = g_head if motion is None else motion
+            cross = math.cos(m) * (c[1] - p[1]) - math.sin(m) * (c[0] - p[0])
             self.side = 1 if cross > 0 else -1      # +1: obstacle on the left
         else:
             self.side = -1
+        if before:
+            # a cycle (Fig. 4.39): the way round taken from here led back here: the other way
+            self.side = -before[0]
+            self.event("cycle", x=round(p[0], 4), y=round(p[1], 4))
+        self.follow_starts.append((p, self.odometer, self.side))
         self.mode = "boundary_following"
         self.rise_from = None
+        near = self.sense.nearest(p)
+        self.follower.side = self.side
+        self.follower.start(None, near[1] if near is not None else (-math.cos(g_head), -math.sin(g_head)))
+        self._loop_turn0 = 0.0
         self.event("mode", mode="boundary_following", x=round(p[0], 4), y=round(p[1], 4))
         return arena.Twist(0.0, 0.0)
 
@@ -278,18 +351,17 @@ class TangentBug(NavController):
             self.event("leave_point", x=round(p[0], 4), y=round(p[1], 4))
             self.event("mode", mode="motion_to_goal", x=round(p[0], 4), y=round(p[1], 4))
             return self.toward(g_head, pose)
+        direction = self.follower.update(p, heading=pose.theta, t=self.now)
+        if self.follower.stalls > self.max_stalls:
+            return arena.Done("gave_up", f"TangentBug: stuck {self.follower.stalls} times near "
+                                         f"({p[0]:.2f}, {p[1]:.2f})")
         d_start = math.dist(p, self.follow_start)
         if d_start > 1.0:
             self.away = True
-        elif self.away and d_start < 0.4:
+        elif self.away and d_start < 0.4 and abs(self.follower.turning) > 1.5 * math.pi:
+            # a closed loop (the boundary tangent turned a full turn): §4.3.4's full cycle
             return arena.Done("unreachable", "TangentBug: a full cycle round the obstacle")
-        if not finite.any():
-            return self.toward(g_head, pose)
-        d = np.linalg.norm(pts[finite] - p, axis=1)
-        c = pts[finite][np.argmin(d)]
-        r = float(d.min())
-        ux, uy = (p[0] - c[0]) / r, (p[1] - c[1]) / r
-        tx, ty = -self.side * uy, self.side * ux
-        err = self.follow_distance - r
-        dx, dy = tx + 2.5 * err * ux, ty + 2.5 * err * uy
-        return self.toward(math.atan2(dy, dx), pose)
+        heading = math.atan2(direction[1], direction[0])
+        if self.follower.recovering:
+            return self.toward(heading, pose, speed=0.5 * self.speed, reverse=True)
+        return self.toward(heading, pose)
