@@ -81,7 +81,17 @@ def steer_twist(heading: float, speed: float, theta: float, kind: str, k_heading
         err = wrap_angle(err + math.pi)
     omega = max(-max_omega, min(max_omega, k_heading * err))
     if kind == "holonomic":
-        return arena.Twist(speed * math.cos(err), omega, speed * math.sin(err))
+        vx, vy = speed * math.cos(err), speed * math.sin(err)
+        if has_contacts:
+            # move off what it touches at least a little (a pressed body cannot turn)
+            mx, my = (float(v) for v in contacts.mean(axis=0))
+            m = math.hypot(mx, my)
+            if m > 1e-9:
+                bx, by = (mx * math.cos(theta) + my * math.sin(theta)) / m, (-mx * math.sin(theta) + my * math.cos(theta)) / m
+                lack = 0.02 - (vx * bx + vy * by)
+                if lack > 0.0:
+                    vx, vy = vx + lack * bx, vy + lack * by
+        return arena.Twist(vx, omega, vy)
     if kind == "car":
         v = speed * max(min_car_speed, math.cos(err))
     else:
@@ -121,10 +131,10 @@ class NavController(arena.Controller):
     ``[x, y]`` overriding the scenario's goal; ``pose_sensor``: the name of the pose
     sensor (default: the first of type ``pose``).
 
-    A subclass that calls :meth:`use_sense` gets :attr:`sense`, the boundary points its bump
-    ring and lidar report (:class:`controllers._boundary.BoundarySense`), updated before
-    each :meth:`navigate`, and every :meth:`toward` is then guarded against pushing into
-    what the robot touches.
+    :attr:`sense` holds the boundary points the robot's bump ring (the first, by default)
+    and, after :meth:`use_sense` with a lidar, its scan report
+    (:class:`controllers._boundary.BoundarySense`), updated before each :meth:`navigate`;
+    every :meth:`toward` is guarded against pushing into what the robot touches.
     """
 
     rate = 50
@@ -153,6 +163,9 @@ class NavController(arena.Controller):
         self._sense_scan: str | None = None
         self._scan_mount = (0.0, 0.0, 0.0)
         self._contacts: np.ndarray | None = None
+        bump = next((n for n, spec in robot.sensors.items() if spec["type"] == "bump_ring"), None)
+        if bump is not None:   # every controller of a robot with a bump ring is guarded by it
+            self.use_sense(bump)
 
     def use_sense(self, bump: str | None, scan: str | None = None, **params: Any) -> BoundarySense:
         """Track boundary points from the sensors named ``bump`` (bump ring) and ``scan``

@@ -29,7 +29,7 @@ as ``Done("gave_up")``.
 Sensing: a lidar (type ``lidar``), the robot's pose and the goal.
 
 Params: ``speed`` [m/s] (0.3), ``range`` [m] (R, default the lidar's range_max),
-``delta`` [m] (0.4), ``margin`` [m] (0.12), ``follow_distance`` [m] (R_robot + 0.3),
+``delta`` [m] (0.4), ``margin`` [m] (0.12), ``follow_distance`` [m] (R_robot + 0.1),
 ``epsilon`` [m] (0.1), ``leave_to`` (``"reach"`` | ``"heuristic"``), ``max_time`` [s]
 (600, then ``Done("gave_up")``), ``lidar_sensor``, ``pose_sensor``, ``goal``.
 
@@ -145,7 +145,7 @@ class TangentBug(NavController):
         self.R = float(self.range_param if self.range_param is not None else spec["range"][1])
         self.wrap = spec.get("fov", 2 * math.pi) >= 2 * math.pi - 1e-6
         self.clear = robot.radius + self.margin
-        self.follow_distance = self.follow_param or robot.radius + 0.3
+        self.follow_distance = self.follow_param or robot.radius + 0.1
         bump = next((n for n, sp in robot.sensors.items() if sp["type"] == "bump_ring"), None)
         self.use_sense(bump, self.lidar_name, range_look=self.follow_distance + 1.0)
         self.follower = BoundaryFollower(1, robot.radius, range_gap=self.follow_distance - robot.radius,

@@ -60,6 +60,7 @@ class Tremaux(NavController):
     def reset(self, robot: arena.RobotInfo) -> None:
         super().reset(robot)
         self.bump_name = robot.sensor_of_type("bump_ring", name=self.bump_sensor)
+        self.use_sense(self.bump_name)
         self.origin = (robot.start.x, robot.start.y)
         self.here = (0, 0)
         self.walls: set[tuple[tuple[int, int], tuple[int, int]]] = set()

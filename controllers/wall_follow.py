@@ -48,7 +48,8 @@ class HandOnWall(NavController):
         super().reset(robot)
         self.bump_name = robot.sensor_of_type("bump_ring", name=self.bump_sensor)
         self.heading = self.heading_param if self.heading_param is not None else robot.start.theta
-        self.follower = BoundaryFollower(-1 if self.hand == "right" else 1, robot.radius)
+        self.use_sense(self.bump_name)
+        self.follower = BoundaryFollower(-1 if self.hand == "right" else 1, robot.radius, sense=self.sense)
         self.mode = "forward"
 
     def navigate(self, obs: arena.Observation, pose: Pose) -> Any:
@@ -65,13 +66,15 @@ class HandOnWall(NavController):
             done = self.on_wall(pose)
             if done is not None:
                 return done
-        direction = self.follower.update((pose.x, pose.y), bump, pose.theta)
+        direction = self.follower.update((pose.x, pose.y), heading=pose.theta, t=obs.t)
+        if self.follower.recovering:
+            return self.toward(math.atan2(direction[1], direction[0]), pose, speed=0.5 * self.speed, reverse=True)
         done = self.on_follow(pose, direction)
         if done is not None:
             return done
         if self.mode == "forward":
             return self.toward(self.heading, pose)
-        return self.toward(math.atan2(direction[1], direction[0]), pose, touching=self.follower.touching)
+        return self.toward(math.atan2(direction[1], direction[0]), pose)
 
     def on_wall(self, pose: Pose) -> Any:
         """Called when a wall is first touched in forward mode."""

@@ -104,6 +104,11 @@ class Wavefront(NavController):
         super().reset(robot)
         if robot.world_map is None:
             raise arena.ControllerError("Wavefront needs the world map (RobotInfo.world_map)")
+        # a bump ring or lidar, if the robot has one, guards the tracking: a sliver thinner than
+        # a cell is missing from the grid, and pressing into its tip would pin the robot
+        bump = next((n for n, sp in robot.sensors.items() if sp["type"] == "bump_ring"), None)
+        if bump is not None:
+            self.use_sense(bump)
         grid = robot.world_map(self.resolution)
         start = (robot.start.x, robot.start.y)
         self.path: list[tuple[float, float]] = []
@@ -125,9 +130,12 @@ class Wavefront(NavController):
     def _visible(self, p: tuple[float, float], q: tuple[float, float]) -> bool:
         """Does the straight segment p → q keep R + margin/2 from every obstacle (grid)?"""
         g = self._clear_grid
-        n = max(2, int(math.dist(p, q) / (0.5 * g.resolution)) + 1)
+        length = math.dist(p, q)
+        n = max(2, int(length / (0.5 * g.resolution)) + 1)
         for k in range(1, n + 1):
             t = k / n
+            if t * length < 0.1:
+                continue        # the robot's own neighbourhood: it is there already
             iy, ix = g.cell_of(p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1]))
             if not g.in_bounds(iy, ix) or g.cells[iy, ix]:
                 return False
@@ -143,16 +151,14 @@ class Wavefront(NavController):
                        length=round(path_length(self.path), 4), margin=round(self.planned_margin, 4))
         p = (pose.x, pose.y)
         n = len(self.path)
-        # the path point nearest the robot, searched forward from the last one
-        while self.index < n - 1 and math.dist(p, self.path[self.index + 1]) <= math.dist(p, self.path[self.index]):
-            self.index += 1
+        # the path point nearest the robot, among the next few metres of path
+        window = self.path[self.index:self.index + 60]
+        self.index += min(range(len(window)), key=lambda k: math.dist(p, window[k]))
         # pure pursuit: the farthest point within the look-ahead that is in clear view
-        target = self.index
+        target = min(self.index + 2, n - 1)
         k = self.index + 1
         while k < n and math.dist(p, self.path[k]) <= self.lookahead:
-            if self._visible(p, self.path[k]):
+            if k > target and self._visible(p, self.path[k]):
                 target = k
             k += 1
-        if target == self.index and self.index < n - 1:
-            target = self.index + 1
         return self.toward_point(self.path[target], pose, slow_down=target == n - 1)

@@ -3,7 +3,7 @@
 name: nav-ackermann
 shape: {type: circle, radius: 0.18}
 mass: 4.0
-friction: 0.05               # a smooth bumper: it slides and turns in place along walls
+friction: 0.7                # a rubber bumper (the default): the navigation controllers never push into what they touch
 drive: {type: ackermann, wheel_radius: 0.05, track: 0.25, wheelbase: 0.25, max_wheel_speed: 20, max_steer_deg: 35, max_steer_rate_deg: 180}
 sensors:
   - {name: bump, type: bump_ring, count: 8, start_deg: 0, end_deg: 315}

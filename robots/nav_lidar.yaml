@@ -3,7 +3,7 @@
 name: nav-lidar
 shape: {type: circle, radius: 0.18}
 mass: 4.0
-friction: 0.05               # a smooth bumper: it slides and turns in place along walls
+friction: 0.7                # a rubber bumper (the default): the navigation controllers never push into what they touch
 drive:
   type: differential
   wheel_radius: 0.05

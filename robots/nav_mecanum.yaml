@@ -3,7 +3,7 @@
 name: nav-mecanum
 shape: {type: circle, radius: 0.18}
 mass: 4.0
-friction: 0.05               # a smooth bumper: it slides and turns in place along walls
+friction: 0.7                # a rubber bumper (the default): the navigation controllers never push into what they touch
 drive: {type: mecanum, wheel_radius: 0.05, half_wheelbase: 0.1, half_track: 0.12, max_wheel_speed: 20}
 sensors:
   - {name: bump, type: bump_ring, count: 8, start_deg: 0, end_deg: 315}

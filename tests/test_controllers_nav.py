@@ -334,13 +334,19 @@ def test_bug3_forward_tangent_only_misses_the_leave_point_of_a_convex_obstacle()
     from the goal to the grown triangle, the one touching where the goal comes into view (the
     forward tangent) touches farther from the goal than the hit point, the other (where the
     goal goes out of view again, the tangent pointing backwards) nearer. So the forward
-    reading has no valid leave point and reports "unreachable"; the tangent-line reading
-    leaves at the nearer tangent point, next to that lower corner."""
-    fwd, fwd_events = run("open_02", "bug3:Bug3", params={"tangent": "forward"})
-    assert fwd.status == "unreachable", (fwd.status, fwd.reason)
+    reading has no valid leave point: the book's Bug 3 would call the reachable goal
+    unreachable. Without the fallback it stops back at the hit point with "gave_up" (not
+    proven); with it (the default) it goes on by Bug 1's rule and arrives. The tangent-line
+    reading leaves at the nearer tangent point, next to that lower corner."""
+    fwd, fwd_events = run("open_02", "bug3:Bug3", params={"tangent": "forward", "fallback": False})
+    assert fwd.status == "gave_up" and "not proven" in fwd.reason, (fwd.status, fwd.reason)
     hits = [e for e in fwd_events if e["type"] == "hit_point"]
     assert len(hits) == 1 and not any(e["type"] == "leave_point" for e in fwd_events)
     hit = (hits[0]["x"], hits[0]["y"])
+    saved, saved_events = run("open_02", "bug3:Bug3", params={"tangent": "forward"})
+    assert saved.status == "reached_goal", (saved.status, saved.reason)
+    assert [e["type"] for e in saved_events if e["type"] in ("fallback", "leave_point")][:2] == \
+        ["fallback", "leave_point"]
 
     from shapely.geometry import Point
     sim = arena.load(NAV / "open_02.yaml")

@@ -68,11 +68,14 @@ def _rect(cx, cy, w, h, heading_deg=0.0) -> dict[str, Any]:
 
 
 def obstacle_shape(spec: dict[str, Any]):
-    """Shapely polygon of an obstacle spec (polygon or rect)."""
+    """Shapely polygon of an obstacle spec (polygon, rect or circle)."""
     from shapely import affinity
     from shapely.geometry import Polygon, box
     if spec["type"] == "polygon":
         return Polygon(spec["points"])
+    if spec["type"] == "circle":
+        from shapely.geometry import Point
+        return Point(*spec["center"]).buffer(spec["radius"], quad_segs=64)
     (cx, cy), (w, h) = spec["center"], spec["size"]
     return affinity.rotate(box(cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2), spec.get("heading_deg", 0.0),
                            origin=(cx, cy))
@@ -333,11 +336,56 @@ def enclosed(seed: int) -> NavWorld:
     return NavWorld("enclosed", seed, size, start, (round(gx, 3), round(gy, 3)), obstacles)
 
 
-_MAKERS = {"convex": convex, "acute": acute, "rooms": rooms, "maze": maze, "enclosed": enclosed}
+def mixed(seed: int, n: int = 7) -> NavWorld:
+    """A field of ``n`` boxes (at any heading), circles and triangles: a user's first world.
+    Not a benchmark family; the regression tests' field with a triangle."""
+    rng = np.random.default_rng([16, seed])
+    size = (12.0, 8.0)
+    start, goal = _start_goal(rng, size)
+    specs: list[dict[str, Any]] = []
+
+    def make(g):
+        from shapely import affinity
+        from shapely.geometry import Point, box
+        cx, cy = _centre(g, start, goal)
+        kind = ("box", "circle", "triangle")[len(specs) % 3]
+        if kind == "box":
+            w, h, a = g.uniform(0.5, 1.6), g.uniform(0.4, 1.2), g.uniform(0, 180)
+            shape = affinity.rotate(box(cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2), a, origin=(cx, cy))
+            spec = _rect(cx, cy, w, h, a)
+        elif kind == "circle":
+            r = g.uniform(0.3, 0.8)
+            shape, spec = Point(cx, cy).buffer(r, quad_segs=32), {"type": "circle", "center": [round(cx, 4), round(cy, 4)],
+                                                                  "radius": round(r, 4)}
+        else:
+            shape = _acute_triangle(g, cx, cy, g.uniform(1.0, 1.8))
+            spec = _poly(list(shape.exterior.coords)[:-1])
+        make.last = spec
+        return shape
+
+    shapes: list = []
+    from shapely.geometry import Point
+    for _ in range(3000):
+        if len(shapes) >= n:
+            break
+        shape = make(rng)
+        minx, miny, maxx, maxy = shape.bounds
+        if minx < 0.5 or miny < 0.5 or maxx > size[0] - 0.5 or maxy > size[1] - 0.5:
+            continue
+        if shape.distance(Point(start[:2])) < 0.9 or shape.distance(Point(goal)) < 0.9:
+            continue
+        if any(shape.distance(o) < 0.7 for o in shapes):
+            continue
+        shapes.append(shape)
+        specs.append(make.last)
+    return NavWorld("mixed", seed, size, start, goal, specs)
+
+
+_MAKERS = {"convex": convex, "acute": acute, "rooms": rooms, "maze": maze, "enclosed": enclosed, "mixed": mixed}
 
 
 def make_world(family: str, seed: int) -> NavWorld:
-    """World ``seed`` of ``family`` (one of :data:`FAMILIES`)."""
+    """World ``seed`` of ``family`` (one of :data:`FAMILIES`, or ``mixed``)."""
     if family not in _MAKERS:
         raise ValueError(f"unknown world family {family!r}; expected one of {', '.join(FAMILIES)}")
     return _MAKERS[family](int(seed))

@@ -7,6 +7,7 @@ The worlds reproduce McGough §4.3-4.5 (see each file's header comment):
 - ``easy.yaml``: one box between start and goal; every sensing controller should arrive.
 - ``free.yaml``: an empty room, for the controllers that sense no obstacles.
 - ``trap.yaml``: a cup that traps the potential field in a local minimum (§17.1).
+- ``two_disks.yaml``: exercise 17.3 #1, two overlapping disks whose notch traps it too.
 - ``open_01.yaml`` ... ``open_20.yaml``: seeded fields of convex obstacles.
 - ``comb_1.yaml`` ... ``comb_8.yaml``: the §4.4 comb family (Fig. 4.13-4.17).
 - ``bug2_fails.yaml``: Fig. 4.20, Bug 2 cycles, Bug 1 and Bug 3 arrive.
@@ -134,6 +135,19 @@ goal 12 m apart, every gap at least 0.6 m (McGough §4.3.5 bug comparison). Expe
 bugs and wave-front reach the goal; on average tangent bug's path is the shortest, then
 Bug 2, then Bug 1 (which circumnavigates every obstacle it hits).""", size, obstacles,
         (*start, 0), goal, "controllers.bug2:Bug2", max_time=900)
+
+
+def two_disks() -> str:
+    return _scenario("two_disks", """
+McGough §17.3, exercise 1: the rectangle 0 <= x <= 15, 0 <= y <= 10, start (0, 5) and goal
+(15, 5) (here a metre inside the walls, out of their repulsion), a disk of radius 2 at (6, 4) and one of radius 3
+at (8, 6). The disks overlap; where they meet on the side facing the start they form a notch
+whose repulsion balances the goal's attraction. Expected: the potential field (escape none)
+runs into the notch and reports a local minimum ("gave_up"); with escape random_walk it walks
+out of it at random (from its seeded generator) and reaches the goal; the bugs and wave-front
+arrive.""", (15, 10), ["{type: circle, center: [6, 4], radius: 2}", "{type: circle, center: [8, 6], radius: 3}"],
+        (1, 5, 0), (14, 5), "controllers.potential_field:PotentialField", robot=LIDAR_ROBOT,
+        max_time=600, params="{escape: random_walk}")
 
 
 def comb_geometry(n: int):
@@ -345,6 +359,7 @@ def render_all() -> dict[Path, bytes]:
     put(HERE / "easy.yaml", easy())
     put(HERE / "free.yaml", free())
     put(HERE / "trap.yaml", trap())
+    put(HERE / "two_disks.yaml", two_disks())
     for seed in range(1, N_OPEN + 1):
         put(HERE / f"open_{seed:02d}.yaml", open_field(seed))
     for n in COMB_TEETH:
