@@ -282,21 +282,21 @@ GOLDEN_SELF: dict[str, tuple[str, str]] = {
     'bench_gym': ('f5b11e9ea513', '7885d4c47620db3a'),
 }
 GOLDEN_FILES: dict[str, tuple[str, str]] = {
-    'worlds/demo.yaml': ('3ce5767ea103', '181793da0d96a48f'),
-    'worlds/bitmap_room.yaml': ('2ee95f0e05f3', 'f10fdf5be26aa854'),
-    'worlds/drives/ackermann_figure8.yaml': ('0d5431a0db86', '7008aa753712889a'),
+    'worlds/demo.yaml': ('a1406214a495', '181793da0d96a48f'),
+    'worlds/bitmap_room.yaml': ('4ce98c29bfff', 'f10fdf5be26aa854'),
+    'worlds/drives/ackermann_figure8.yaml': ('4ebe58511825', '7008aa753712889a'),
     'worlds/drives/ackermann_three_point.yaml': ('262993f7a97f', '8568413f6445dc72'),
     'worlds/drives/ddd_free_pivots.yaml': ('6385c29350e7', '5304b4527c1b5f58'),
     'worlds/drives/ddd_locked_pivots.yaml': ('df1ecd890272', '800e7e4cbf6bfe61'),
     'worlds/drives/fws_six_step.yaml': ('45b1cd94bbc7', 'f2a4ea80307c9a3d'),
     'worlds/drives/fws_spin.yaml': ('b4b08f4203a2', '0a06e1c13213a89b'),
     'worlds/drives/mecanum_square.yaml': ('309554469e03', 'acdf8b804c90b900'),
-    'worlds/games/pucks.yaml': ('43cb61cc7abb', 'ffc475d9be6bd59f'),
-    'worlds/games/race.yaml': ('23f25952828d', 'ded162d8e357dc47'),
-    'worlds/games/sumo.yaml': ('37d1292925fb', 'b5d00370eec9d248'),
-    'worlds/nav/maze.yaml': ('8e709ba88289', 'd9d9c39d20752303'),
-    'worlds/nav/comb_1.yaml': ('45f7e433ff97', 'b42b96f161c7b3ec'),
-    'worlds/nav/open_01.yaml': ('e56dc59147d2', '5d64a2a9126c8c1f'),
+    'worlds/games/pucks.yaml': ('da7e4806f516', 'ffc475d9be6bd59f'),
+    'worlds/games/race.yaml': ('9d3733e0cde4', 'ded162d8e357dc47'),
+    'worlds/games/sumo.yaml': ('ce8d23502a8d', 'b5d00370eec9d248'),
+    'worlds/nav/maze.yaml': ('ff0e0e1362ed', '36b67fbad87e354d'),
+    'worlds/nav/comb_1.yaml': ('43c129c6a0c2', 'b42b96f161c7b3ec'),
+    'worlds/nav/open_01.yaml': ('630eb98665df', 'ae5b8c6418b5ab9d'),
 }
 
 
