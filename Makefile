@@ -1,4 +1,5 @@
-# `make run`: the demo scenario headless; `make test`: the test suite. Both bootstrap .venv.
+# `make run`: the demo scenario headless; `make test`: the test suite; `make fuzz`: mutated scenarios.
+# All bootstrap .venv.
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
@@ -8,7 +9,7 @@ export SDL_VIDEODRIVER ?= dummy
 export SDL_AUDIODRIVER ?= dummy
 export MPLBACKEND ?= Agg
 
-.PHONY: run test bench clean venv
+.PHONY: run test bench fuzz clean venv
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -27,6 +28,12 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_core.py
+
+# mutated shipped scenarios, each in a child process: counts by outcome, failures by raise site
+FUZZ_CASES ?= 10000
+FUZZ_JOBS ?= 2
+fuzz: $(STAMP)
+	$(BIN)/python tests/fuzz/fuzz_scenarios.py --cases $(FUZZ_CASES) --jobs $(FUZZ_JOBS) --out out/fuzz
 
 clean:
 	rm -rf $(VENV) out .pytest_cache

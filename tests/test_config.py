@@ -167,7 +167,7 @@ def test_wrong_types_nested(write_yaml):
 
 def test_missing_required_keys(write_yaml):
     err = load_error(write_yaml, "robots: []\n")
-    assert err.key is None and "missing required key 'world'" in str(err)
+    assert err.key is None and "missing required key 'world'" in str(err) and err.line == 1
     err = load_error(write_yaml, scenario(ROBOT.replace("    pose: [1, 1, 0]\n", "")))
     assert err.key == "robots[0]" and "missing required key 'pose'" in str(err)
     err = load_error(write_yaml, scenario(ROBOT.replace("wheel_radius: 0.05, ", "")))
@@ -300,7 +300,7 @@ def test_bad_set_syntax(item, expected):
 @pytest.mark.parametrize("override, key, expected", [
     ({"robots[3].pose": "[1, 1, 0]"}, "--set robots[3].pose", "no item '3'"),
     ({"robots.r9.goal": "[1, 1]"}, "--set robots.r9.goal", "no item 'r9'"),
-    ({"world.size[0].x": "1"}, "--set world.size[0].x", "cannot set 'x' inside a int"),
+    ({"world.size[0].x": "1"}, "--set world.size[0].x", "cannot set 'x' inside 4: it is not a mapping or a list"),
     ({"dt.x": "1"}, "dt", "expected a number"),
     ({"max_time": "soon"}, "max_time", "expected a number"),
     ({"robots[0].pose": "[1, 1, 0, 0]"}, "robots[0].pose", "[x, y, heading_deg]"),

@@ -161,7 +161,7 @@ def _load_ref(container: Any, key: Any, path_text: Any, what: str, ctx_path: str
                           line=line)
     doc = load_file(path, named_by=(file, ctx_path, line))
     if not isinstance(doc, dict):
-        raise ConfigError(f"a {what} file must hold a mapping", file=str(path))
+        raise ConfigError(f"a {what} file must hold a mapping", file=str(path), line=getattr(doc, "line", None) or 1)
     return doc
 
 
@@ -269,7 +269,7 @@ def apply_overrides(doc: Any, overrides: dict[str, Any] | None) -> Any:
                         node[tok] = YDict()
                     node = node[tok]
             else:
-                raise ConfigError(f"cannot set {tok!r} inside a {type(node).__name__}",
+                raise ConfigError(f"cannot set {tok!r} inside {describe(node)}: it is not a mapping or a list",
                                   key=f"--set {key}")
     return doc
 
@@ -280,7 +280,8 @@ def _finish(doc: Any, file: str | None, overrides: dict[str, Any] | None) -> Sce
     if doc is None:
         raise ConfigError("the file is empty", file=file)
     if not isinstance(doc, dict):
-        raise ConfigError("a scenario file must hold a mapping", file=file, found=describe(doc))
+        raise ConfigError("a scenario file must hold a mapping", file=file, line=getattr(doc, "line", None) or 1,
+                          found=describe(doc))
     doc = resolve_includes(doc)
     try:
         doc = apply_overrides(doc, overrides)

@@ -387,7 +387,9 @@ class Mapping(Spec):
             if key in value:
                 checked = f.spec.check(value[key], ctx.child(key, value))
             elif f.default is REQUIRED:
-                raise ctx.error(f"missing required key {key!r} ({f.spec.expected})")
+                # at the top of a file the context has no line: the mapping's own is the place
+                where = ctx if ctx.line is not None else Ctx(ctx.file, ctx.path, getattr(value, "line", None))
+                raise where.error(f"missing required key {key!r} ({f.spec.expected})")
             else:
                 checked = f.default
             if key.endswith("_deg") and checked is not None:
