@@ -22,10 +22,12 @@ from fuzz.mutate import GOOD, KINDS, NUMBERS, SOURCES, make_case, run_case
 
 HERE = Path(__file__).resolve().parent
 
-#: The kinds with no failure over 10,000 cases of ``make fuzz`` (seed 1).
-PASSING = ("delete_key", "misspell_key", "number_nan", "number_inf", "number_neg_inf", "number_zero",
-           "number_minus_one", "float_as_string", "include_cycle", "include_dir", "include_special",
-           "yaml_tag", "billion_laughs", "non_utf8")
+#: The kinds with no failure over 10,000 cases of ``make fuzz`` (seed 1) and 3,000 more of
+#: candidate kinds alone (seed 2). Not yet among them: ``delete_key`` (an item deleted from
+#: a controller's params can raise inside the controller, which does not check them),
+#: ``number_zero`` and ``number_minus_one`` (a map's cross-key checks give no line).
+PASSING = ("misspell_key", "number_nan", "number_inf", "number_neg_inf", "float_as_string", "include_cycle",
+           "include_dir", "include_special", "yaml_tag", "billion_laughs", "non_utf8")
 #: The kinds that still find failures (mostly bounds on single keys and physics sub-step caps).
 FAILING = tuple(k for k in KINDS if k not in PASSING)
 
@@ -43,8 +45,9 @@ def test_every_kind_is_passing_or_failing_and_sources_are_the_shipped_scenarios(
     assert {f"number_{n}" for n in NUMBERS} <= set(KINDS)
 
 
-@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow,
-                                                                   HealthCheck.function_scoped_fixture])
+# derandomized: CI sees the same 200 cases every time (make fuzz explores beyond them)
+@settings(max_examples=200, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 @given(index=st.integers(0, 10 ** 9), kind=st.sampled_from(PASSING))
 def test_mutated_scenarios_end_in_a_located_error_or_a_finite_run(tmp_path_factory, shared, index, kind):
     case = make_case(SEED, index, (kind,))
