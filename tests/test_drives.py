@@ -11,12 +11,15 @@ from typing import Any, Callable
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 import yaml
 
 import arena
 from arena.config.schema import Ctx
 from arena.controller import FunctionController
 from arena.drives import DRIVES, AckermannCommand, DDDCommand, FWSCommand, MecanumWheels
+from arena.drives.memo import Memo
 from arena.errors import ConfigError, ControllerError
 from arena.kinematics import general_fk, integrate_twist
 
@@ -245,7 +248,7 @@ def test_ackermann_asked_to_spin_gets_its_best_feasible_motion():
     sim, result, seen = run_with("ackermann", lambda t, d: arena.Twist(0.0, 1.0), max_time=3.0)
     assert seen[-1]["twist_feasible"] is False
     drive = sim.robots[0].drive
-    vx, vy, w = drive.twist
+    vx, vy, w = drive.velocity
     assert vx > 0 and w > 0                                        # creeps forward, turning left
     assert w / vx == pytest.approx(math.tan(math.radians(35)) / 0.4, rel=1e-9)   # tightest circle
     assert result.robots["r1"].path_length > 0.1
@@ -273,7 +276,7 @@ def test_ddd_pods_turn_with_free_pivots_and_not_with_locked_ones():
         if brake == "free":
             # the front pod spins on its pivot: 2·0.3 m/s / (2·0.15 m) = 2 rad/s for 0.5 s
             assert state["alpha"] == pytest.approx(1.0, abs=1e-9)
-            assert drive.twist == pytest.approx((0.0, 0.0, 0.0), abs=1e-12)
+            assert drive.velocity == pytest.approx((0.0, 0.0, 0.0), abs=1e-12)
             assert state["slip"] < 1e-12
         else:
             assert state["alpha"] == 0.0
@@ -286,7 +289,7 @@ def test_ddd_twist_command_steers_the_pods_and_converges():
     for _ in range(400):
         drive.command(arena.Twist(0.3, 0.4, 0.1)) if _ == 0 else None
         drive.update(0.01)
-    assert drive.twist == pytest.approx((0.3, 0.1, 0.4), abs=1e-5)
+    assert drive.velocity == pytest.approx((0.3, 0.1, 0.4), abs=1e-5)
     assert drive.state()["front"] == "free" and drive.state()["slip"] < 1e-5
     assert drive.alpha == pytest.approx(math.atan2(0.1 + 0.4 * 0.25, 0.3), abs=1e-5)
 
@@ -318,7 +321,7 @@ def test_fws_free_axle_swings_and_locked_axle_holds():
     # V = -side·L·rate with side +1 (left): rate = 3·0.05/0.06 = 2.5 rad/s for 0.2 s
     assert drive.axles[0] == pytest.approx(0.5, abs=1e-9)
     assert drive.axles[1:] == [0.0, 0.0, 0.0]
-    assert drive.twist == pytest.approx((0.0, 0.0, 0.0), abs=1e-12)
+    assert drive.velocity == pytest.approx((0.0, 0.0, 0.0), abs=1e-12)
     drive.command(FWSCommand(-3.0, 0.0, 0.0, 0.0, brakes="locked"))
     drive.update(0.01)
     assert drive.axles[0] == pytest.approx(0.5, abs=1e-9) and drive.state()["slip"] > 0.05
@@ -368,8 +371,55 @@ def test_each_drive_is_an_instance_of_the_general_model(kind):
         xi, slip = general_fk(*drive.wheel_model())
         if kind in ("ddd", "fws"):      # the twist was computed with the step's starting angles
             continue
-        assert xi == pytest.approx(drive.twist, abs=1e-9)
+        assert xi == pytest.approx(drive.velocity, abs=1e-9)
         assert slip == pytest.approx(drive.slip(), abs=1e-9)
     # with the state frozen (no update in between) DDD and FWS agree too
     xi, slip = general_fk(*drive.wheel_model())
     assert xi == pytest.approx(drive.body_twist(drive.wheel_speeds), abs=1e-9)
+
+
+def _wheel_command(kind: str, a: float, b: float, free: bool) -> Any:
+    brake = "free" if free else "locked"
+    return {"differential": lambda: arena.Wheels(a, b), "mecanum": lambda: MecanumWheels(a, b, b, a),
+            "ackermann": lambda: AckermannCommand(a, b / 4), "ddd": lambda: DDDCommand(a, b, b, a, brake, brake),
+            "fws": lambda: FWSCommand(a, b, a, b, brake)}[kind]()
+
+
+@pytest.mark.parametrize("kind", sorted(MODELS))
+@settings(max_examples=25, deadline=None)
+@given(commands=st.lists(st.tuples(st.booleans(), st.floats(-0.6, 0.6), st.floats(-1.5, 1.5), st.floats(-0.3, 0.3),
+                                   st.booleans(), st.integers(1, 40)), min_size=1, max_size=6))
+def test_memoisation_never_changes_a_result(kind, commands):
+    """A drive whose memos are emptied before every step moves bit for bit as one that keeps
+    them: a memo only skips computations whose key (inputs and state_key) is unchanged.
+    Twists and wheel-level commands (free brakes: pods and axles swing while speeds hold)."""
+    kept, fresh = make_drive(kind), make_drive(kind)
+    for is_twist, v, omega, vy, free, steps in commands:
+        command = arena.Twist(v, omega, vy) if is_twist else _wheel_command(kind, 10 * v, 4 * omega, free)
+        for drive in (kept, fresh):
+            drive.command(command)
+        for _ in range(steps):
+            for memo in vars(fresh).values():
+                if isinstance(memo, Memo):
+                    memo.clear()
+            fresh._commanded = fresh._last_target = fresh._last_command = None
+            if hasattr(fresh, "_ls"):
+                fresh._ls = type(fresh._ls)()
+            a, b = kept.update(0.01), fresh.update(0.01)
+            assert [x.hex() for x in a] == [x.hex() for x in b]
+            assert kept.state_key() == fresh.state_key() and kept.state_row() == fresh.state_row()
+
+
+@pytest.mark.parametrize("kind", sorted(MODELS))
+def test_the_contract_is_pure(kind):
+    """targets() of one command and twist() of one set of speeds give the same answer twice,
+    and twist() leaves the drive's state as it was."""
+    drive = make_drive(kind)
+    for _ in range(50):
+        drive.command(arena.Twist(0.3, 0.5, 0.1))
+        drive.update(0.01)
+    key = drive.state_key()
+    speeds = list(drive.wheel_speeds)
+    assert drive.twist(speeds) == drive.twist(speeds) and drive.state_key() == key
+    first = drive.targets(arena.Twist(0.2, -0.4))
+    assert drive.targets(arena.Twist(0.2, -0.4)) == first

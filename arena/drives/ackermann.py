@@ -9,16 +9,15 @@ the wheels take time to turn, and the twist always comes from the current steeri
 from __future__ import annotations
 
 import math
-from typing import Any, NamedTuple
-
-import numpy as np
+from typing import Any, NamedTuple, Sequence
 
 from ..config.schema import Ctx, Field, Mapping, Number
 from ..controller import Twist
 from ..errors import ControllerError
 from ..kinematics import ackermann_min_turn_radius, ackermann_wheel_angles, ackermann_wheels, rolling_speeds
 from ..config.registry import DRIVES
-from .base import Drive, LastResult, common_fields
+from .base import Drive, common_fields
+from .memo import Memo
 
 __all__ = ["AckermannDrive", "AckermannCommand", "feasible_ackermann_twist"]
 
@@ -90,7 +89,6 @@ class AckermannDrive(Drive):
     command_type = AckermannCommand
     motion = "car"
     state_columns = ("steer",)
-    pure_commands = True     # the targets do not depend on the steering state
 
     def __init__(self, params: dict[str, Any]) -> None:
         super().__init__(params)
@@ -102,78 +100,62 @@ class AckermannDrive(Drive):
         self.rear_x = params["rear_axle_x"]
         self.steer = 0.0
         self.steer_target = 0.0
-        self._wheels_at: float | None = None
-        self._wheel_cache: list = []
-        # (wheel speed, steer) -> the twist, so an unchanged twist stays the same object, and
-        # (wheels, twist) -> every wheel's rolling speed, which state() reads every step
-        self._twist_memo = LastResult()
-        self._rolling_memo: tuple | None = None
+        self._wheel_set = Memo()   # steer -> the four wheels
+        self._rolling = Memo()     # (twist, steer) -> every wheel's rolling speed
 
     def min_turn_radius(self) -> float:
         """Tightest circle of the body origin [m] (``max_steer_deg``)."""
         return ackermann_min_turn_radius(self.wheelbase, self.max_steer, -self.rear_x)
 
-    def twist_to_wheels(self, twist: Twist) -> np.ndarray:
-        return np.array(self._twist_targets(twist))
-
-    def _twist_targets(self, twist: Twist) -> list[float]:
-        v, omega, ok = feasible_ackermann_twist(twist.v, twist.omega, self.wheelbase, self.max_steer)
-        self.twist_feasible = ok and twist.vy == 0.0
-        if v != 0.0:
-            self.steer_target = math.atan(self.wheelbase * omega / v)
-        return [v / self.r]
-
-    def command_state(self) -> tuple:
-        return (self.steer_target,)
-
-    def wheels_from_command(self, command: Any) -> np.ndarray:
-        if not isinstance(command, AckermannCommand):
-            raise ControllerError(f"ackermann drive expects arena.Twist or AckermannCommand(speed, steer), "
-                                  f"got {command!r}")
+    def targets(self, command: Any) -> list[float]:
+        if isinstance(command, Twist):
+            v, omega, ok = feasible_ackermann_twist(command.v, command.omega, self.wheelbase, self.max_steer)
+            self.twist_feasible = ok and command.vy == 0.0
+            if v != 0.0:
+                self.steer_target = math.atan(self.wheelbase * omega / v)
+            return [v / self.r]
         steer = float(command.steer)
         self.twist_feasible = True
         if not math.isfinite(steer):
             raise ControllerError(f"ackermann drive: command {command!r} has a non-finite steer")
         self.steer_target = max(-self.max_steer, min(self.max_steer, steer))
-        return np.array([float(command.speed)])
+        return [float(command.speed)]
 
-    def update_state(self, dt: float) -> None:
+    def state_key(self) -> tuple:
+        return (self.steer,)
+
+    def twist(self, speeds: Sequence[float]) -> tuple[float, float, float]:
+        v = self.r * speeds[0]
+        omega = v * math.tan(self.steer) / self.wheelbase
+        # The body origin sits -rear_x ahead of the rear axle, which moves straight ahead.
+        return (v, -self.rear_x * omega, omega)
+
+    def advance(self, speeds: list[float], dt: float) -> tuple[float, float, float]:
+        # the steering follows its target at the rate limit, then carries the body
         step = self.max_steer_rate * dt
         self.steer += max(-step, min(step, self.steer_target - self.steer))
-
-    def body_twist(self, wheel_speeds: np.ndarray) -> tuple[float, float, float]:
-        key = (float(wheel_speeds[0]), self.steer)
-        twist = self._twist_memo.get(key)
-        if twist is None:
-            v = self.r * key[0]
-            omega = v * math.tan(self.steer) / self.wheelbase
-            # The body origin sits -rear_x ahead of the rear axle, which moves straight ahead.
-            twist = self._twist_memo.put(key, (v, -self.rear_x * omega, omega))
-        return twist
+        return self.twist(speeds)
 
     def wheel_model(self) -> tuple[list, list[float]]:
         wheels = self._wheels()
-        return wheels, self._rolling(wheels)
-
-    def _rolling(self, wheels: list) -> list[float]:
-        """Every wheel's rolling speed at the current twist (a fresh list)."""
-        memo, twist = self._rolling_memo, self.twist
-        if memo is None or memo[0] is not wheels or memo[1] is not twist:
-            memo = self._rolling_memo = (wheels, twist, rolling_speeds(wheels, twist))
-        return list(memo[2])
+        return wheels, self._rolling_speeds(wheels)
 
     def _wheels(self) -> list:
-        if self._wheels_at != self.steer:      # rebuilt only while the steering moves
-            self._wheel_cache = ackermann_wheels(self.r, self.track, self.wheelbase, self.steer, self.rear_x)
-            self._wheels_at = self.steer
-        return self._wheel_cache
+        """The four wheels at the current steering (rebuilt only while the steering moves)."""
+        return self._wheel_set((self.steer,), ackermann_wheels, self.r, self.track, self.wheelbase, self.steer,
+                               self.rear_x)
+
+    def _rolling_speeds(self, wheels: list) -> list[float]:
+        """Every wheel's rolling speed at the current twist (a fresh list: state() reads it
+        every observation)."""
+        return list(self._rolling((*self.velocity, self.steer), rolling_speeds, wheels, self.velocity))
 
     def state(self) -> dict[str, Any]:
         out = super().state()
         wheels = self._wheels()
         out.update(steer=self.steer, steer_target=self.steer_target,
                    wheel_angles_front=[wheels[2].heading, wheels[3].heading],
-                   wheel_speeds_all=self._rolling(wheels))
+                   wheel_speeds_all=self._rolling_speeds(wheels))
         return out
 
     def slip(self) -> float:

@@ -11,17 +11,15 @@ the pod is part of the body and a speed difference that disagrees with the body'
 from __future__ import annotations
 
 import math
-from typing import Any, NamedTuple
-
-import numpy as np
+from typing import Any, NamedTuple, Sequence
 
 from ..config.schema import Field, Mapping, Number, Str
 from ..controller import Twist
-from ..errors import ControllerError
 from ..geometry import wrap_angle
 from ..kinematics import ddd_fk, ddd_slip, ddd_wheels
 from ..config.registry import DRIVES
-from .base import Drive, LastResult, common_fields
+from .base import Drive, common_fields
+from .memo import Memo
 from .pivots import BRAKE_STATES, LeastSquares, parse_brake, wrap_half
 
 __all__ = ["DDDDrive", "DDDCommand"]
@@ -62,7 +60,6 @@ class DDDDrive(Drive):
     command_type = DDDCommand
     retarget_twist = True
     state_columns = ("alpha", "beta", "slip")
-    pure_commands = True     # given command_state: the pod angles and brakes
 
     def __init__(self, params: dict[str, Any]) -> None:
         super().__init__(params)
@@ -75,23 +72,18 @@ class DDDDrive(Drive):
         self.front = self.rear = params["pivots"]
         self._slip = 0.0
         self._ls = LeastSquares()
-        self._step: tuple[float, float, float] | None = None
-        self._solved = LastResult()    # (speeds, pod angles, brakes) -> _solve's result
+        self._solved = Memo()     # (speeds, state_key) -> solve()
 
     # commands ------------------------------------------------------------------------------
-    def wheels_from_command(self, command: Any) -> np.ndarray:
-        if not isinstance(command, DDDCommand):
-            raise ControllerError(f"ddd drive expects arena.Twist or DDDCommand(a, b, c, d, front, rear), "
-                                  f"got {command!r}")
+    def targets(self, command: Any) -> list[float]:
+        if isinstance(command, Twist):
+            return self._twist_targets(command)
         front = parse_brake(command.front, command, "DDDCommand.front")
         rear = parse_brake(command.rear, command, "DDDCommand.rear")
         self.front = front or self.front
         self.rear = rear or self.rear
         self.twist_feasible = True
-        return np.array([float(v) for v in command[:4]])
-
-    def twist_to_wheels(self, twist: Twist) -> np.ndarray:
-        return np.array(self._twist_targets(twist))
+        return [float(v) for v in command[:4]]
 
     def _twist_targets(self, twist: Twist) -> list[float]:
         self.front = self.rear = "free"
@@ -108,19 +100,13 @@ class DDDDrive(Drive):
             out += [(u + L * rate) / r, (u - L * rate) / r]
         return out
 
-    def command_state(self) -> tuple:
+    def state_key(self) -> tuple:
         return (self.alpha, self.beta, (self.front, self.rear))
 
     # kinematics ------------------------------------------------------------------------------
-    def _solve(self, speeds: np.ndarray) -> tuple[tuple[float, float, float], float, float, float]:
-        """Twist, slip and the pods' rates relative to the body for wheel speeds [rad/s]."""
-        key = (*speeds, self.alpha, self.beta, (self.front, self.rear))
-        out = self._solved.get(key)
-        if out is None:
-            out = self._solved.put(key, self._solve_now(speeds))
-        return out
-
-    def _solve_now(self, speeds: Any) -> tuple[tuple[float, float, float], float, float, float]:
+    def solve(self, speeds: Sequence[float]) -> tuple[tuple[float, float, float], float, float, float]:
+        """Twist, slip and the pods' rates relative to the body for wheel speeds [rad/s] at the
+        current pod angles and brakes (closed form with both pivots free, else least squares)."""
         r = self.r
         va, vb, vc, vd = r * float(speeds[0]), r * float(speeds[1]), r * float(speeds[2]), r * float(speeds[3])
         fl, rl = self.front == "locked", self.rear == "locked"
@@ -137,17 +123,15 @@ class DDDDrive(Drive):
         bd = 0.0 if rl else (vc - vd) / (2 * self.L) - om
         return twist, slip, ad, bd
 
-    def update_state(self, dt: float) -> None:
-        twist, self._slip, ad, bd = self._solve(self._speeds)
-        self._step = twist
+    def twist(self, speeds: Sequence[float]) -> tuple[float, float, float]:
+        return self._solved((*speeds, *self.state_key()), self.solve, speeds)[0]
+
+    def advance(self, speeds: list[float], dt: float) -> tuple[float, float, float]:
+        # the step's twist and slip at its starting pod angles; then the pods turn
+        twist, self._slip, ad, bd = self._solved((*speeds, *self.state_key()), self.solve, speeds)
         self.alpha = wrap_angle(self.alpha + ad * dt)
         self.beta = wrap_angle(self.beta + bd * dt)
-
-    def body_twist(self, wheel_speeds: np.ndarray) -> tuple[float, float, float]:
-        if self._step is not None:     # computed with the step's starting pod angles
-            twist, self._step = self._step, None
-            return twist
-        return self._solve(wheel_speeds)[0]
+        return twist
 
     def wheel_model(self) -> tuple[list, list[float]]:
         fl, rl = self.front == "locked", self.rear == "locked"

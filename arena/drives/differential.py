@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import numpy as np
+from typing import Any, Sequence
 
 from ..config.schema import Field, Mapping, Number
 from ..controller import Twist, Wheels
@@ -25,22 +25,20 @@ class DifferentialDrive(Drive):
 
     wheel_names = ("right", "left")
     command_type = Wheels
-    pure_commands = True
 
-    def __init__(self, params: dict) -> None:
+    def __init__(self, params: Any) -> None:
         super().__init__(params)
         self.r = params["wheel_radius"]
         self.L = params["axle_half_length"]
 
-    def twist_to_wheels(self, twist: Twist) -> np.ndarray:
-        return np.array(self._twist_targets(twist))
+    def targets(self, command: Any) -> list[float]:
+        if not isinstance(command, Twist):
+            return super().targets(command)
+        self.twist_feasible = command.vy == 0.0
+        return [float(w) for w in diff_ik(self.r, self.L, command.v, command.omega)]
 
-    def _twist_targets(self, twist: Twist) -> list[float]:
-        self.twist_feasible = twist.vy == 0.0
-        return [float(w) for w in diff_ik(self.r, self.L, twist.v, twist.omega)]
-
-    def body_twist(self, wheel_speeds: np.ndarray) -> tuple[float, float, float]:
-        vx, _, omega = diff_fk(self.r, self.L, float(wheel_speeds[0]), float(wheel_speeds[1]))
+    def twist(self, speeds: Sequence[float]) -> tuple[float, float, float]:
+        vx, _, omega = diff_fk(self.r, self.L, speeds[0], speeds[1])
         return (vx, 0.0, omega)
 
     def max_speed(self) -> float:

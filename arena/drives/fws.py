@@ -12,16 +12,15 @@ angles (±45° on a square layout) the robot rotates in place; the six-step brak
 from __future__ import annotations
 
 import math
-from typing import Any, NamedTuple
-
-import numpy as np
+from typing import Any, NamedTuple, Sequence
 
 from ..config.schema import Field, Mapping, Number, Str
 from ..controller import Twist
 from ..errors import ControllerError
 from ..kinematics import Wheel, fws_spin_angles, point_velocity, rolling_row
 from ..config.registry import DRIVES
-from .base import Drive, LastResult, common_fields
+from .base import Drive, common_fields
+from .memo import Memo
 from .pivots import BRAKE_STATES, LeastSquares, parse_brake, wrap_half
 
 __all__ = ["FWSDrive", "FWSCommand"]
@@ -72,7 +71,6 @@ class FWSDrive(Drive):
     command_type = FWSCommand
     retarget_twist = True
     state_columns = ("axle_fl", "axle_fr", "axle_rl", "axle_rr", "slip")
-    pure_commands = True     # given command_state: the axles, brakes and the aligning phase
 
     def __init__(self, params: dict[str, Any]) -> None:
         super().__init__(params)
@@ -89,20 +87,17 @@ class FWSDrive(Drive):
         self.aligning = False
         self._slip = 0.0
         self._ls = LeastSquares()
-        self._step: tuple[float, float, float] | None = None
-        self._ik_key: tuple | None = None
-        self._ik_rows: list[tuple[float, float, float]] = []
-        self._solved = LastResult()    # (speeds, axles, brakes) -> _solve's result
+        self._solved = Memo()     # (speeds, state_key) -> solve()
+        self._ik = Memo()         # axle angles -> the IK rows
 
     def spin_angles(self) -> tuple[float, float, float, float]:
         """Axle angles that spin the robot in place (:func:`~arena.kinematics.fws_spin_angles`)."""
         return fws_spin_angles(self.D, self.W)
 
     # commands ------------------------------------------------------------------------------
-    def wheels_from_command(self, command: Any) -> np.ndarray:
-        if not isinstance(command, FWSCommand):
-            raise ControllerError(f"fws drive expects arena.Twist or FWSCommand(fl, fr, rl, rr, brakes), "
-                                  f"got {command!r}")
+    def targets(self, command: Any) -> list[float]:
+        if isinstance(command, Twist):
+            return self._twist_targets(command)
         brakes = command.brakes
         if brakes is None or isinstance(brakes, (str, bool)):
             brakes = [brakes] * 4
@@ -115,13 +110,10 @@ class FWSDrive(Drive):
                 self.brakes[i] = state
         self.aligning = False
         self.twist_feasible = True
-        return np.array([float(v) for v in command[:4]])
+        return [float(v) for v in command[:4]]
 
-    def command_state(self) -> tuple:
+    def state_key(self) -> tuple:
         return (*self.axles, (self.aligning, *self.brakes))
-
-    def twist_to_wheels(self, twist: Twist) -> np.ndarray:
-        return np.array(self._twist_targets(twist))
 
     def _twist_targets(self, twist: Twist) -> list[float]:
         vx0, vy0, om = twist.v, twist.vy, twist.omega
@@ -146,11 +138,12 @@ class FWSDrive(Drive):
                     for s, e in zip(_SIDE, errs)]
         self.aligning = False
         self.brakes = ["locked"] * 4
-        key = tuple(self.axles)
-        if key != self._ik_key:        # the IK rows change only when an axle has moved
-            self._ik_rows = [tuple(v / w.radius for v in rolling_row(w)) for w in self._wheels(all_locked=True)]
-            self._ik_key = key
-        return [c * vx0 + s * vy0 + k * om for c, s, k in self._ik_rows]
+        return [c * vx0 + s * vy0 + k * om for c, s, k in self._ik(tuple(self.axles), self._ik_rows)]
+
+    def _ik_rows(self) -> list[tuple[float, float, float]]:
+        """Wheel speed per unit body twist of each (locked) wheel: the rows change only when an
+        axle has moved."""
+        return [tuple(v / w.radius for v in rolling_row(w)) for w in self._wheels(all_locked=True)]
 
     # kinematics ------------------------------------------------------------------------------
     def _wheels(self, all_locked: bool = False) -> list[Wheel]:
@@ -163,15 +156,9 @@ class FWSDrive(Drive):
                 out.append(Wheel("steered", hx, hy, a, self.r, driven=False))
         return out
 
-    def _solve(self, speeds: Any) -> tuple[tuple[float, float, float], float, list[float]]:
-        """Twist, slip and the axles' rates relative to the body for wheel speeds [rad/s]."""
-        key = (*speeds, *self.axles, tuple(self.brakes))
-        out = self._solved.get(key)
-        if out is None:
-            out = self._solved.put(key, self._solve_now(speeds))
-        return out
-
-    def _solve_now(self, speeds: Any) -> tuple[tuple[float, float, float], float, list[float]]:
+    def solve(self, speeds: Sequence[float]) -> tuple[tuple[float, float, float], float, list[float]]:
+        """Twist, slip and the axles' rates relative to the body for wheel speeds [rad/s] at the
+        current axle angles and brakes (least squares over the locked wheels)."""
         locked = [b == "locked" for b in self.brakes]
         driven = [float(w) for w, lk in zip(speeds, locked) if lk]
         twist, slip = self._ls.solve((tuple(self.axles), tuple(locked)), self._wheels, driven)
@@ -186,19 +173,17 @@ class FWSDrive(Drive):
             rates.append((along - self.r * float(w)) / (s * self.L) - twist[2])
         return twist, slip, rates
 
-    def update_state(self, dt: float) -> None:
-        twist, self._slip, rates = self._solve(self._speeds)
-        self._step = twist
+    def twist(self, speeds: Sequence[float]) -> tuple[float, float, float]:
+        return self._solved((*speeds, *self.state_key()), self.solve, speeds)[0]
+
+    def advance(self, speeds: list[float], dt: float) -> tuple[float, float, float]:
+        # the step's twist and slip at its starting axle angles; then the free axles swing
+        twist, self._slip, rates = self._solved((*speeds, *self.state_key()), self.solve, speeds)
         for i, rate in enumerate(rates):
             if rate:
                 # the mechanical stop holds an axle at the limit
                 self.axles[i] = max(-self.max_axle, min(self.max_axle, self.axles[i] + rate * dt))
-
-    def body_twist(self, wheel_speeds: np.ndarray) -> tuple[float, float, float]:
-        if self._step is not None:
-            twist, self._step = self._step, None
-            return twist
-        return self._solve(wheel_speeds)[0]
+        return twist
 
     def wheel_model(self) -> tuple[list, list[float]]:
         return self._wheels(), [float(w) for w, b in zip(self._speeds, self.brakes) if b == "locked"]

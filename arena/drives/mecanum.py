@@ -7,9 +7,7 @@ measured from the centre to the wheels.
 from __future__ import annotations
 
 import math
-from typing import Any, NamedTuple
-
-import numpy as np
+from typing import Any, NamedTuple, Sequence
 
 from ..config.schema import Field, Mapping, Number
 from ..controller import Twist
@@ -44,7 +42,6 @@ class MecanumDrive(Drive):
     wheel_names = ("fl", "fr", "bl", "br")
     command_type = MecanumWheels
     motion = "holonomic"
-    pure_commands = True
     state_columns = ("slip",)
 
     def __init__(self, params: dict[str, Any]) -> None:
@@ -53,12 +50,14 @@ class MecanumDrive(Drive):
         self.L1 = params["half_track"]
         self.L2 = params["half_wheelbase"]
 
-    def twist_to_wheels(self, twist: Twist) -> np.ndarray:
+    def targets(self, command: Any) -> list[float]:
+        if not isinstance(command, Twist):
+            return super().targets(command)
         self.twist_feasible = True
-        return np.array(mecanum_ik(self.r, self.L1, self.L2, twist.v, twist.vy, twist.omega))
+        return [float(w) for w in mecanum_ik(self.r, self.L1, self.L2, command.v, command.vy, command.omega)]
 
-    def body_twist(self, wheel_speeds: np.ndarray) -> tuple[float, float, float]:
-        return mecanum_fk(self.r, self.L1, self.L2, *(float(w) for w in wheel_speeds))
+    def twist(self, speeds: Sequence[float]) -> tuple[float, float, float]:
+        return mecanum_fk(self.r, self.L1, self.L2, *speeds)
 
     def wheel_model(self) -> tuple[list, list[float]]:
         return mecanum_wheels(self.r, self.L1, self.L2), list(self._speeds)
