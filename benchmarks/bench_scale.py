@@ -10,6 +10,8 @@ Prints, all measured in this run on this machine (nothing is asserted):
    the ray caster's preprocessing and rays/s of 360-beam 10 m scans;
 3. **bitmap**: a 100 x 100 m bitmap map of 200² ... 4000² pixels: load time,
    ``World.occupancy()`` time and rays/s;
+5. **profile** (``--only profile``): where a step's time goes with 1000 lidar robots
+   (cProfile, by category, and the costliest functions);
 4. **record**: one simulated hour of one robot with a 360-beam lidar at 10 Hz and
    ``record: {sensors: true}``, in a child process: run time, JSON writing time, file size
    and the child's peak resident memory after the run and after writing the JSON
@@ -271,18 +273,29 @@ RECORD_CHILD = """
 import json, os, resource, sys, tempfile, time
 sys.path.insert(0, os.environ["ARENA_ROOT"])
 import arena, yaml
+
+
+def peak_mb():
+    # VmHWM: this program's own peak (ru_maxrss also counts the parent's memory at fork on Linux)
+    try:
+        with open("/proc/self/status") as fh:
+            return next(int(line.split()[1]) for line in fh if line.startswith("VmHWM")) / 1024
+    except (OSError, StopIteration):
+        return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
 doc = json.loads(sys.argv[1])
 sim = arena.load_text(yaml.safe_dump(doc))
 t0 = time.perf_counter()
 result = sim.run()
 run_s = time.perf_counter() - t0
-peak_run = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+peak_run = peak_mb()
 with tempfile.TemporaryDirectory() as tmp:
     t0 = time.perf_counter()
     path = result.to_json(os.path.join(tmp, "run.json"), trajectories=False)
     json_s = time.perf_counter() - t0
     size = os.path.getsize(path) / 2 ** 20
-peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+peak = peak_mb()
 print(json.dumps({"run_s": run_s, "json_s": json_s, "file_mb": size, "peak_run_mb": peak_run,
                   "peak_mb": peak, "readings": len(result.sensors)}))
 """
@@ -304,6 +317,45 @@ def run_record(seconds: float) -> dict[str, float]:
           f"peak memory after the run {r['peak_run_mb']:,.0f} MB, after writing {r['peak_mb']:,.0f} MB "
           f"(target <= 400 MB: {'met' if r['peak_mb'] <= 400 else 'MISSED'})")
     return r
+
+
+# 5. profile -------------------------------------------------------------------------------------------
+PROFILE_CATEGORIES = {
+    # category: (file suffix, function) pairs whose *cumulative* time is charged to it
+    "physics (pymunk)": (("pymunk/space.py", "step"),),
+    "controllers (obs + step + command)": (("sim.py", "_run_controller"),),
+    "drives (update + twist)": (("drives/base.py", "update"), ("robot.py", "apply_twist")),
+    "poses read (once per step)": (("robot.py", "read_pose"),),
+    "sensing: lidar rays and reading": (("sensors/range.py", "sample"),),
+    "recording (path, trajectory)": (("robot.py", "track_path"), ("sim.py", "_record")),
+}
+
+
+def run_profile(n: int = 1000, steps: int = 40) -> dict[str, float]:
+    import cProfile
+    import pstats
+    print(f"5. profile: {n} lidar robots, {steps} steps ({steps // 10} lidar rounds), cProfile (inflates Python parts)")
+    sim = arena.load_text(yaml.safe_dump(swarm_scenario(n, True)), file=f"<scale-{n}>")
+    for _ in range(20):
+        sim.step()
+    prof = cProfile.Profile()
+    prof.enable()
+    for _ in range(steps):
+        sim.step()
+    prof.disable()
+    stats = pstats.Stats(prof).stats  # type: ignore[attr-defined]
+    total = next(v[3] for (f, _, name), v in stats.items() if f.endswith("sim.py") and name == "step")
+    out = {}
+    for cat, keys in PROFILE_CATEGORIES.items():
+        out[cat] = sum(v[3] for (f, _, name), v in stats.items()
+                       if any(f.endswith(suffix) and name == fn for suffix, fn in keys)) / total
+    out["other (the step loop itself, goal checks, zones)"] = max(0.0, 1.0 - sum(out.values()))
+    print(f"  {total / steps * 1e3:.1f} ms per step (profiled)")
+    print_table(("category", "share"), [(k, f"{100 * v:.0f} %") for k, v in out.items()])
+    top = sorted(stats.items(), key=lambda kv: -kv[1][2])[:12]
+    print_table(("function (own time)", "calls", "ms per step"),
+                [(f"{Path(f).name}:{name}", f"{v[1]:,}", f"{v[2] / steps * 1e3:.2f}") for (f, _, name), v in top])
+    return out
 
 
 def main() -> None:
@@ -328,6 +380,9 @@ def main() -> None:
         print()
     if "record" in parts:
         run_record(args.record_seconds)
+    if "profile" in parts:
+        print()
+        run_profile()
 
 
 if __name__ == "__main__":

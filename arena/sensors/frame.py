@@ -38,7 +38,7 @@ from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 
-from .raycast import Bodies, Dynamic, RayCaster, RayHits, movable_poses, raycaster
+from .raycast import _EMPTY_DYNAMIC, Bodies, Dynamic, RayCaster, RayHits, movable_poses, raycaster
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..world import World
@@ -148,8 +148,16 @@ class SensingFrame:
         for sensor in due:
             origins, directions = sensor.rays(self)
             casts.append((origins, directions, sensor.range_max, sensor.index))
-        dynamic = self.dynamic
-        hits = self._caster.cast_many(casts, dynamic)  # type: ignore[union-attr]
+        if len(self._robots) == 1 and not self.world.movables:
+            # every ray here ignores the one robot, the only moving body: nothing moving to see
+            caster, dynamic = self.caster, _EMPTY_DYNAMIC
+        else:
+            dynamic = self.dynamic
+            caster = self._caster
+        if len(casts) == 1:
+            hits = [caster.cast(*casts[0], dynamic=dynamic)]  # type: ignore[union-attr]
+        else:
+            hits = caster.cast_many(casts, dynamic)  # type: ignore[union-attr]
         self._batch = {id(sensor): h for sensor, h in zip(due, hits)}
 
     def robot_pose_array(self) -> np.ndarray:

@@ -10,7 +10,12 @@ boundary of the occupied cells).
 The dynamic geometry can be *indexed* (:meth:`RayCaster.index`): a second bucket grid,
 rebuilt each step, so a ray only tests the robots and objects in the cells it crosses and
 its cost does not grow with the number of robots. Indexing only skips primitives a ray
-cannot reach: the hits are bit for bit those of testing every primitive.
+cannot reach: the hits are bit for bit those of testing every primitive. So do the two
+ways of finding a ray's candidates in the compiled backend: *marching* each ray through
+the grids (Amanatides & Woo), or, for a scan (many rays from one origin) with few
+primitives in reach, *sweeping* them: each primitive is tested only against the rays in
+the (padded) arc of directions that can meet it, nearest primitives first.
+:meth:`RayCaster.cast_many` casts many scans in a few kernel calls.
 
 Two backends give the same answers (same formulas, same tie-breaking: the lowest
 primitive family, then the lowest index, wins a tie): a compiled grid march (numba, the
