@@ -64,7 +64,8 @@ class RobotInfo:
     mappings of their validated keys, ``type`` among them (``robot.drive["wheel_radius"]``,
     angles in radians); ``rng`` is the controller's own seeded
     random generator. ``world_map`` is the world's occupancy grid: only planners that the
-    book gives the map (wave-front) should use it.
+    book gives the map (wave-front) should use it. ``period`` [s] is the time between two
+    calls of the controller's ``step`` (its rate rounded to whole physics steps of ``dt``).
     """
 
     name: str
@@ -77,6 +78,7 @@ class RobotInfo:
     start: Pose
     world_map: Any = None
     world_size: tuple[float, float] | None = None
+    period: float | None = None
 
     def sensor_of_type(self, *types: str, name: str | None = None) -> str:
         """The name of the first sensor of one of ``types`` (or check ``name``), else raise."""
@@ -144,6 +146,14 @@ class Controller:
 
     def step(self, obs: Observation) -> Any:
         """Return a command, ``None`` (keep the last command) or :class:`Done`."""
+        return None
+
+    def finish(self, obs: Observation) -> Done | None:
+        """Asked once when the run stops at ``max_time`` with this robot still running.
+
+        A controller whose work ended exactly then (a script whose last step ran up to
+        ``max_time``) returns its :class:`Done`; ``None`` (the default) means status ``timeout``.
+        """
         return None
 
     # helpers ---------------------------------------------------------------------------------

@@ -150,7 +150,7 @@ class Simulation:
         info = RobotInfo(
             name=robot.name, drive=robot.model.drive, sensors=robot.sensor_specs(),
             goal=robot.goal, rng=controller.rng, radius=robot.radius, dt=self.dt, start=robot.start,
-            world_map=self.world.occupancy, world_size=self.world.size)
+            world_map=self.world.occupancy, world_size=self.world.size, period=robot.controller_period * self.dt)
         robot.controller = controller
         if not isinstance(controller, FunctionController):
             controller.reset(info)
@@ -275,7 +275,7 @@ class Simulation:
         if self.t >= self.max_time - 1e-9:
             for robot in self.robots:
                 if robot.running:
-                    self.finish(robot, "timeout")
+                    self._at_max_time(robot)
             self.finished = True
 
     def run(self, max_time: float | None = None) -> RunResult:
@@ -335,6 +335,23 @@ class Simulation:
             return
         robot.drive.command(command)
         robot.last_command = command
+
+    def _at_max_time(self, robot: Robot) -> None:
+        """Finish a robot still running at ``max_time``: its controller's
+        :meth:`~arena.Controller.finish` may report that its work ended then, else ``timeout``."""
+        done = None
+        if robot.controller is not None and not (self.teleop and robot.name in self.teleop):
+            try:
+                done = robot.controller.finish(self.observation(robot))
+            except Exception as exc:  # as in _run_controller: a user's controller may raise anything
+                robot.error = "".join(traceback.format_exception(exc)).strip()
+                self.emit("controller_error", robot=robot.name, message=f"{exc.__class__.__name__}: {exc}")
+                self.finish(robot, "error")
+                return
+        if isinstance(done, Done):
+            self._command(robot, done)
+        else:
+            self.finish(robot, "timeout")
 
     def _record(self, robot: Robot) -> None:
         trajectory = self.trajectories[robot.name]
