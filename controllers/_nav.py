@@ -55,7 +55,8 @@ def drive_kind(drive: dict[str, Any]) -> str:
 
 def steer_twist(heading: float, speed: float, theta: float, kind: str, k_heading: float = 3.0,
                 max_omega: float = 2.5, min_car_speed: float = 0.35, touching: bool = False,
-                contacts: np.ndarray | None = None, reverse: bool = False) -> arena.Twist:
+                contacts: np.ndarray | None = None, reverse: bool = False,
+                omega: float | None = None) -> arena.Twist:
     """A Twist that moves along world ``heading`` [rad] at up to ``speed`` [m/s].
 
     ``theta`` is the robot's heading. The yaw rate is the P law ω = k·e of §10.1 on the
@@ -68,7 +69,9 @@ def steer_twist(heading: float, speed: float, theta: float, kind: str, k_heading
     The heading is first turned off every contact (:func:`guard_direction`), then the
     speed is limited so the body does not move into any of them. ``touching`` (without
     normals) only lets a differential robot back off while it turns far. ``reverse``: a
-    differential or car-like robot may drive backwards to a heading behind it.
+    differential or car-like robot may drive backwards to a heading behind it. ``omega``:
+    a yaw rate from the caller's own law on the same error (a PID) instead of k·e, clipped
+    alike.
     """
     has_contacts = contacts is not None and len(contacts) > 0
     if has_contacts:
@@ -79,7 +82,7 @@ def steer_twist(heading: float, speed: float, theta: float, kind: str, k_heading
     backwards = reverse and kind != "holonomic" and abs(err) > math.pi / 2 + 0.2
     if backwards:
         err = wrap_angle(err + math.pi)
-    omega = max(-max_omega, min(max_omega, k_heading * err))
+    omega = max(-max_omega, min(max_omega, k_heading * err if omega is None else omega))
     if kind == "holonomic":
         vx, vy = speed * math.cos(err), speed * math.sin(err)
         if has_contacts:

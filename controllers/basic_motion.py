@@ -3,7 +3,8 @@
 
 McGough §3.12.2 (IK, eq. 3.5) and §22.4 (the figure-8 demo): the path
 x(t) = A sin(t/T), y(t) = B sin(2t/T) is turned into wheel speeds with
-φ1 = v/r (κL + 1), φ2 = v/r (−κL + 1). Sensing: none (open loop).
+φ1 = v/r (κL + 1), φ2 = v/r (−κL + 1) by :class:`controllers.path_ik.PathIK`. Sensing:
+none (open loop), or the pose with a feedback ``gain``.
 
 :class:`BasicMotion` is §4.1.2's "dark room" algorithm: head for the goal; when an
 obstacle is in front, turn right until the way is clear, move forward, N times; then set
@@ -13,14 +14,14 @@ the heading towards the goal again. Sensing: a bump ring and the robot's pose.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import arena
 from arena.errors import ControllerError
-from arena.kinematics import diff_ik
-
 from arena.geometry import Pose, wrap_angle
 
 from ._nav import NavController
+from .path_ik import PathIK, curvature
 
 __all__ = ["Constant", "Figure8", "BasicMotion"]
 
@@ -36,46 +37,56 @@ class Constant(arena.Controller):
 
 
 def figure8_twist(t: float, a: float, b: float, period: float) -> tuple[float, float]:
-    """(v, ω) along x = a sin(2πt/P), y = b sin(4πt/P) at time t (closed-form derivatives)."""
-    w = 2.0 * math.pi / period
-    xd, xdd = a * w * math.cos(w * t), -a * w * w * math.sin(w * t)
-    yd, ydd = 2 * b * w * math.cos(2 * w * t), -4 * b * w * w * math.sin(2 * w * t)
-    v = math.hypot(xd, yd)
-    kappa = (xd * ydd - yd * xdd) / v ** 3
+    """(v, ω) along x = a sin(2πt/P), y = b sin(4πt/P) at time t (closed-form derivatives).
+
+    >>> v, omega = figure8_twist(0.0, 2.0, 1.0, 2 * math.pi)   # at the centre: straight through
+    >>> round(v, 12), omega                                     # v = sqrt(a² + (2b)²)
+    (2.828427124746, 0.0)
+    """
+    p, d1, d2 = figure8_derivatives(t, a, b, period)
+    v, kappa = curvature(d1, d2)
     return v, kappa * v
 
 
-class Figure8(arena.Controller):
-    """The §22.4 figure-8, driven open loop by IK, for ``loops`` loops.
+def figure8_derivatives(t: float, a: float, b: float, period: float):
+    """p, p', p'' of the 8 x = a sin(ωt), y = b sin(2ωt), ω = 2π/P, in closed form."""
+    w = 2.0 * math.pi / period
+    xd, xdd = a * w * math.cos(w * t), -a * w * w * math.sin(w * t)
+    yd, ydd = 2 * b * w * math.cos(2 * w * t), -4 * b * w * w * math.sin(2 * w * t)
+    return (a * math.sin(w * t), b * math.sin(2 * w * t)), (xd, yd), (xdd, ydd)
 
-    Params: ``a``, ``b`` [m] half-width and half-height of the 8, ``period`` [s] per loop,
-    ``loops``. On a differential drive it commands :class:`arena.Wheels` from eq. (3.5);
-    on other drives the equivalent Twist. The robot should start heading along the curve
-    at its centre (heading atan2(2b, a)).
+
+class Figure8(PathIK):
+    """The §22.4 figure-8, driven by IK (:class:`controllers.path_ik.PathIK`), ``loops`` times.
+
+    The 8 is x = a sin(2πt/P), y = b sin(4πt/P) about ``center``, turned by ``rotation_deg``;
+    it crosses its centre at t = 0 heading atan2(2b, a) + rotation, which is where and how
+    the robot should start. Params: ``a``, ``b`` [m] half-width and half-height of the 8,
+    ``period`` [s] per loop, ``loops``, ``center`` ``[x, y]`` (default: the robot's start),
+    ``rotation_deg`` (0), ``gain`` (0: open loop; > 0 corrects from a ``pose`` sensor) and
+    ``pose_sensor``. On a differential drive it commands :class:`arena.Wheels` from
+    eq. (3.5), on a Mecanum drive the wheel speeds of eq. (5.6), on other drives the Twist.
     """
 
     rate = 50
 
-    def __init__(self, a: float = 2.0, b: float = 1.0, period: float = 20.0, loops: float = 1.0) -> None:
-        if a <= 0 or b <= 0 or period <= 0 or loops <= 0:
+    def __init__(self, a: float = 2.0, b: float = 1.0, period: float = 20.0, loops: float = 1.0,
+                 center: Any = "start", rotation_deg: float = 0.0, gain: float = 0.0,
+                 pose_sensor: str | None = None) -> None:
+        if not (a > 0 and b > 0 and period > 0 and loops > 0):
             raise ControllerError("Figure8 needs a, b, period and loops > 0")
-        self.a, self.b, self.period, self.loops = a, b, period, loops
+        self.a, self.b, self.period_s, self.loops = float(a), float(b), float(period), float(loops)
+        super().__init__(t_end=self.loops * self.period_s, origin=center, rotation_deg=rotation_deg, gain=gain,
+                         pose_sensor=pose_sensor)
 
-    def reset(self, robot: arena.RobotInfo) -> None:
-        self.drive = robot.drive
-        self.t0: float | None = None
+    def closed_form(self):
+        a, b, period = self.a, self.b, self.period_s
+        return lambda t: figure8_derivatives(t, a, b, period)
 
-    def step(self, obs: arena.Observation):
-        if self.t0 is None:
-            self.t0 = obs.t
-        t = obs.t - self.t0
-        if t >= self.loops * self.period:
-            return arena.Done("done", "figure-8 finished")
-        v, omega = figure8_twist(t, self.a, self.b, self.period)
-        if self.drive["type"] == "differential":
-            right, left = diff_ik(self.drive["wheel_radius"], self.drive["axle_half_length"], v, omega)
-            return arena.Wheels(right=right, left=left)
-        return arena.Twist(v, omega)
+    @property
+    def start_heading(self) -> float:
+        """The heading [rad] the robot should start with: along the 8 at its centre."""
+        return math.atan2(2 * self.b, self.a) + self.rotation
 
 
 class BasicMotion(NavController):

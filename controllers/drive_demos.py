@@ -13,6 +13,7 @@ drive state in ``obs.drive`` (the pivot angles a real robot reads from its pivot
 
 from __future__ import annotations
 
+import bisect
 import math
 from typing import Any
 
@@ -24,7 +25,7 @@ from arena.errors import ControllerError
 from arena.kinematics import (Wheel, ddd_wheels, fws_axle_angles, general_ik, point_velocity, rolling_speeds,
                               sliding_row)
 
-__all__ = ["Script", "DDDFig138", "DDDLockedTurn", "FWSSixStep", "parse_step"]
+__all__ = ["Script", "DDDFig138", "DDDLockedTurn", "FWSSixStep", "parse_step", "scale_rates"]
 
 _WHEEL_COMMANDS = {
     "mecanum": (MecanumWheels, ("fl", "fr", "bl", "br")),
@@ -73,6 +74,26 @@ def parse_step(step: Any, i: int) -> tuple[float, Any]:
     return float(step["duration"]), command
 
 
+#: numeric command fields that are positions, not rates: never scaled
+_HELD_FIELDS = frozenset({"steer"})
+
+
+def scale_rates(command: Any, factor: float) -> Any:
+    """``command`` with its rate fields (speeds) times ``factor``; positions (a steering
+    angle) and brake states unchanged.
+
+    >>> scale_rates(AckermannCommand(10.0, 0.3), 0.5)
+    AckermannCommand(speed=5.0, steer=0.3)
+    >>> scale_rates(arena.Twist(0.4, 1.0), 0.5)
+    Twist(v=0.2, omega=0.5, vy=0.0)
+    """
+    if factor == 1.0:
+        return command
+    fields = type(command)._fields
+    return type(command)(*(float(v) * factor if isinstance(v, (int, float)) and not isinstance(v, bool)
+                           and name not in _HELD_FIELDS else v for name, v in zip(fields, command)))
+
+
 class Script(arena.Controller):
     """Send each step's command for its duration, then finish with ``Done("done")``.
 
@@ -80,29 +101,60 @@ class Script(arena.Controller):
     (v, omega, vy), ``wheels`` (right, left), ``mecanum`` (fl, fr, bl, br), ``ackermann``
     (speed, steer_deg), ``ddd`` (a, b, c, d, front, rear) or ``fws`` (fl, fr, rl, rr,
     brakes); speeds in rad/s. An event ``script_step`` marks each step.
+
+    Durations are kept exactly, not rounded up to control steps: each step ends on the
+    control step nearest its exact end time (measured from the script's start, so the
+    rounding never accumulates), and its speeds are scaled by duration / (its control steps
+    × period), so each step moves and turns exactly what its duration says: a 1.5708 s
+    turn at 1 rad/s turns 1.5708 rad, not 1.58 (the scale is within period / (2 ·
+    duration) of 1; a step shorter than half a period still gets one control step). The
+    script runs every physics step by default; with a ``rate`` its period is longer.
     """
 
     def __init__(self, steps: list[dict[str, Any]]) -> None:
         if not steps:
             raise ControllerError("Script needs at least one step")
         self.steps = [parse_step(s, i) for i, s in enumerate(steps)]
+        for i, (duration, _) in enumerate(self.steps):
+            if not duration > 0 or not math.isfinite(duration):
+                raise ControllerError(f"Script step {i}: duration must be a number > 0, got {duration!r}")
         self.ends = np.cumsum([d for d, _ in self.steps])
+        self.total = float(self.ends[-1])
 
     def reset(self, robot: arena.RobotInfo) -> None:
+        self.period = robot.period or robot.dt
+        # the control step at which each step ends, and its command scaled to that span
+        self.k_ends: list[int] = []
+        self.commands: list[Any] = []
+        k0 = 0
+        for (duration, command), end in zip(self.steps, self.ends):
+            k1 = max(k0 + 1, int(round(float(end) / self.period)))
+            self.k_ends.append(k1)
+            self.commands.append(scale_rates(command, duration / ((k1 - k0) * self.period)))
+            k0 = k1
         self.t0: float | None = None
         self.index = -1
+
+    def _control_step(self, t: float) -> int:
+        assert self.t0 is not None
+        return int(round((t - self.t0) / self.period))
 
     def step(self, obs: arena.Observation) -> Any:
         if self.t0 is None:
             self.t0 = obs.t
-        t = obs.t - self.t0
-        i = int(np.searchsorted(self.ends, t + 1e-9, side="right"))
+        i = bisect.bisect_right(self.k_ends, self._control_step(obs.t))
         if i >= len(self.steps):
             return arena.Done("done", "script finished")
         if i != self.index:
             self.index = i
             self.event("script_step", index=i)
-        return self.steps[i][1]
+        return self.commands[i]
+
+    def finish(self, obs: arena.Observation) -> Any:
+        """The run stopped at max_time: done if the last step has had all its control steps."""
+        if self.t0 is not None and self._control_step(obs.t) >= self.k_ends[-1]:
+            return arena.Done("done", "script finished")
+        return None
 
 
 class DDDFig138(arena.Controller):

@@ -17,10 +17,17 @@ Sensing: the robot's own pose; no obstacle sensing (the path must be free).
 
 Events: ``path`` with ``points`` (the sampled spline).
 
-Params: ``waypoints`` ``[[x, y], ...]`` (default: start, then the goal; the goal is
-appended when the list does not end there), ``speed`` [m/s] (0.3), ``lookahead`` [m]
-(0.3), ``spacing`` [m] between samples (0.05), ``max_time`` [s] (600, then
-``Done("gave_up")``), ``goal``, ``pose_sensor``.
+The end is the last waypoint: within ``tolerance`` of it the controller finishes with
+``Done("done")``. Towards it the look-ahead point stops at the end of the curve and the
+speed falls with the distance left (to a quarter of ``speed`` in the last metre), so the
+robot arrives there rather than short of it; with the scenario's goal as the last point
+the run records ``reached_goal`` once the robot is within the scenario's ``goal_tolerance``.
+
+Params: ``waypoints`` ``[[x, y], ...]`` (default: start, then the goal; the goal, if the
+robot has one, is appended when the list does not end there), ``speed`` [m/s] (0.3),
+``lookahead`` [m] (0.3), ``spacing`` [m] between samples (0.05), ``tolerance`` [m] (0.05)
+at the last point, ``max_time`` [s] (600, then ``Done("gave_up")``), ``goal``,
+``pose_sensor``.
 
 >>> x, y = hermite((1, -1), (3, 4), (1, -3), (0, 2), 0.5)   # the §4.7.1 worked example
 >>> round(x, 6), round(y, 6)          # x = -3t^3 + 4t^2 + t + 1, y = -11t^3 + 19t^2 - 3t - 1
@@ -99,20 +106,26 @@ class SplineFollow(NavController):
     """
 
     rate = 50
+    needs_goal = False
 
     def __init__(self, *, waypoints: Sequence[Sequence[float]] | None = None, lookahead: float = 0.3,
-                 spacing: float = 0.05, **params: Any) -> None:
+                 spacing: float = 0.05, tolerance: float = 0.05, **params: Any) -> None:
         super().__init__(**params)
         self.waypoints = [tuple(map(float, w)) for w in waypoints] if waypoints else None
         self.lookahead, self.spacing = float(lookahead), float(spacing)
+        if not (self.lookahead > 0 and self.spacing > 0 and tolerance > 0):
+            raise arena.ControllerError("SplineFollow: lookahead, spacing and tolerance must be > 0")
+        self.tolerance = float(tolerance)
 
     def reset(self, robot: arena.RobotInfo) -> None:
         super().reset(robot)
         start = (robot.start.x, robot.start.y)
         wps = list(self.waypoints or [])
+        if self.goal is None and not wps:
+            raise arena.ControllerError(f"SplineFollow: robot {robot.name!r} has no waypoints and no goal")
         if not wps or math.dist(wps[0], start) > 1e-9:
             wps.insert(0, start)
-        if math.dist(wps[-1], self.goal) > 1e-9:
+        if self.goal is not None and math.dist(wps[-1], self.goal) > 1e-9:
             wps.append(tuple(self.goal))
         self.points = spline_points(wps, robot.start.theta, self.spacing)
         self.index = 0
@@ -133,6 +146,9 @@ class SplineFollow(NavController):
             target += 1
         tx, ty = self.points[target]
         dist_end = math.hypot(self.points[-1][0] - pose.x, self.points[-1][1] - pose.y)
+        if dist_end <= self.tolerance:
+            ex, ey = self.points[-1]
+            return arena.Done("done", f"at the last point ({ex:g}, {ey:g}), {dist_end:.3f} m away")
         v = self.speed * min(1.0, max(0.25, dist_end))
         err = wrap_angle(math.atan2(ty - pose.y, tx - pose.x) - pose.theta)
         if self.kind == "holonomic":
