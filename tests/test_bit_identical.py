@@ -275,6 +275,11 @@ def _self_fingerprint(name: str) -> str:
 # per-step overhead changes first on sys.path (a frozen copy of arena/ from 2026-12-13 23:21 UTC,
 # via ARENA_BITID_ROOT pointing at a folder holding it and links to this repository's worlds/,
 # robots/, assets/ and controllers/ as of 23:53 UTC). {case: (inputs fingerprint, hash)}.
+# Regenerated on purpose for three files whose controllers changed behaviour (the engine did
+# not): demo.yaml (Sequence now runs its Figure8 at the Figure8's 50 Hz, not every step),
+# bitmap_room.yaml (GotoPID is the one-point Waypoints controller, steering through
+# steer_twist) and ackermann_figure8.yaml (Figure8 is PathIK and adds a `path` event; its
+# trajectory bytes are unchanged).
 GOLDEN_SELF: dict[str, tuple[str, str]] = {
     'all_sensors': ('e3b0c44298fc', '08469e0ba210a9dd'),
     'bench_core_1': ('372c43304bd1', 'f5f02742d894d819'),
@@ -282,21 +287,21 @@ GOLDEN_SELF: dict[str, tuple[str, str]] = {
     'bench_gym': ('f5b11e9ea513', '7885d4c47620db3a'),
 }
 GOLDEN_FILES: dict[str, tuple[str, str]] = {
-    'worlds/demo.yaml': ('a1406214a495', '181793da0d96a48f'),
-    'worlds/bitmap_room.yaml': ('4ce98c29bfff', 'f10fdf5be26aa854'),
-    'worlds/drives/ackermann_figure8.yaml': ('4ebe58511825', '7008aa753712889a'),
-    'worlds/drives/ackermann_three_point.yaml': ('262993f7a97f', '8568413f6445dc72'),
-    'worlds/drives/ddd_free_pivots.yaml': ('6385c29350e7', '5304b4527c1b5f58'),
-    'worlds/drives/ddd_locked_pivots.yaml': ('df1ecd890272', '800e7e4cbf6bfe61'),
-    'worlds/drives/fws_six_step.yaml': ('45b1cd94bbc7', 'f2a4ea80307c9a3d'),
-    'worlds/drives/fws_spin.yaml': ('b4b08f4203a2', '0a06e1c13213a89b'),
-    'worlds/drives/mecanum_square.yaml': ('309554469e03', 'acdf8b804c90b900'),
-    'worlds/games/pucks.yaml': ('da7e4806f516', 'ffc475d9be6bd59f'),
-    'worlds/games/race.yaml': ('9d3733e0cde4', 'ded162d8e357dc47'),
-    'worlds/games/sumo.yaml': ('ce8d23502a8d', 'b5d00370eec9d248'),
-    'worlds/nav/maze.yaml': ('ff0e0e1362ed', '36b67fbad87e354d'),
-    'worlds/nav/comb_1.yaml': ('43c129c6a0c2', 'b42b96f161c7b3ec'),
-    'worlds/nav/open_01.yaml': ('630eb98665df', 'ae5b8c6418b5ab9d'),
+    'worlds/demo.yaml': ('83e7c74912e6', 'b30fcf8c30dc1fc9'),
+    'worlds/bitmap_room.yaml': ('1185c1a5f0f7', '112a910390bb8974'),
+    'worlds/drives/ackermann_figure8.yaml': ('ab943b4fa96d', 'c2d631d92713fae4'),
+    'worlds/drives/ackermann_three_point.yaml': ('c45086d18875', '8568413f6445dc72'),
+    'worlds/drives/ddd_free_pivots.yaml': ('4038ddf662c8', '5304b4527c1b5f58'),
+    'worlds/drives/ddd_locked_pivots.yaml': ('1595fb1bbe9d', '800e7e4cbf6bfe61'),
+    'worlds/drives/fws_six_step.yaml': ('59352bc88fba', 'f2a4ea80307c9a3d'),
+    'worlds/drives/fws_spin.yaml': ('de34f072d853', '0a06e1c13213a89b'),
+    'worlds/drives/mecanum_square.yaml': ('2dfbe8ab37d6', 'acdf8b804c90b900'),
+    'worlds/games/pucks.yaml': ('ad1a67d6e33c', 'ffc475d9be6bd59f'),
+    'worlds/games/race.yaml': ('593df87f91a7', 'ded162d8e357dc47'),
+    'worlds/games/sumo.yaml': ('a58a4b97ebd6', 'b5d00370eec9d248'),
+    'worlds/nav/maze.yaml': ('5e7ebfeaf4c5', '36b67fbad87e354d'),
+    'worlds/nav/comb_1.yaml': ('bd4fd2e5463d', 'b42b96f161c7b3ec'),
+    'worlds/nav/open_01.yaml': ('9c73b919c71a', 'ae5b8c6418b5ab9d'),
 }
 
 
