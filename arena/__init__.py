@@ -11,7 +11,7 @@ section) are in place before any scenario is read.
 
 from __future__ import annotations
 
-from . import drives, game, sensors, shapes  # noqa: F401  (they register themselves)
+from . import behaviors, drives, game, sensors, shapes  # noqa: F401  (they register themselves)
 from .controller import Controller, Done, Observation, RobotInfo, Twist, Wheels, load_controller
 from .drives import AckermannCommand, DDDCommand, FWSCommand, MecanumWheels
 from .errors import ArenaError, ConfigError, ControllerError

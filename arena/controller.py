@@ -79,6 +79,9 @@ class RobotInfo:
     world_map: Any = None
     world_size: tuple[float, float] | None = None
     period: float | None = None
+    #: every goal of the robot, in the order it reaches them (``goal`` is the first; the
+    #: observation's ``obs.goal`` is the current one)
+    goals: tuple[tuple[float, float], ...] = ()
 
     def sensor_of_type(self, *types: str, name: str | None = None) -> str:
         """The name of the first sensor of one of ``types`` (or check ``name``), else raise."""

@@ -320,6 +320,8 @@ class RobotResult:
     score: float | None = None
     #: names of the trajectory's columns: t, x, y, theta, then the drive's ``state_columns``
     trajectory_columns: tuple[str, ...] = ("t", "x", "y", "theta")
+    #: a robot with several goals: ``((x, y), time reached or None)`` per goal, in order
+    goals: tuple[tuple[tuple[float, float], float | None], ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
         out: dict[str, Any] = {
@@ -335,6 +337,8 @@ class RobotResult:
             out["error"] = self.error
         if self.score is not None:
             out["score"] = self.score
+        if self.goals:
+            out["goals"] = [{"goal": [float(g[0]), float(g[1])], "t": t} for g, t in self.goals]
         return out
 
 

@@ -46,7 +46,12 @@ class Robot:
         self.model = model
         self.team: str | None = spec.team
         self.color: str | None = spec.color or model.color
-        self.goal: tuple[float, float] | None = spec.goal
+        #: every goal, reached in order; ``goal`` is the current one (None once all are reached
+        #: or when there is none), ``goal_times[k]`` the time goal ``k`` was reached
+        self.goals: tuple[tuple[float, float], ...] = spec.goal_sequence
+        self.goal: tuple[float, float] | None = self.goals[0] if self.goals else None
+        self.goal_index = 0
+        self.goal_times: list[float | None] = [None] * len(self.goals)
         self.start = spec.pose
         self.world = world
 

@@ -26,6 +26,7 @@ from typing import Any, Callable
 
 import numpy as np
 
+from .behaviors.movers import Movers
 from .config.registry import SECTIONS
 from .config.robot import ControllerRef
 from .config.scenario import ScenarioSpec, load_scenario, load_scenario_text, scenario_from_dict
@@ -60,7 +61,9 @@ class Simulation:
         self.dt: float = scenario.dt
         self.max_time: float = scenario.max_time
         self.goal_tolerance: float = scenario.goal_tolerance
-        self.world = World.from_spec(scenario.world)
+        #: the world this run is in: the scenario's, with its generated obstacles (world.generate)
+        self.world_spec, generated = scenario.world.generated(scenario.robots, self.seed)
+        self.world = World.from_spec(self.world_spec)
         self.t = 0.0
         self.steps = 0
         self.events: list[dict[str, Any]] = []
@@ -75,14 +78,22 @@ class Simulation:
 
         robot_seeds = np.random.SeedSequence(self.seed).spawn(len(scenario.robots))
         self.robots: list[Robot] = []
+        behavior_rngs: dict[int, np.random.Generator] = {}
         for i, (spec, seq) in enumerate(zip(scenario.robots, robot_seeds)):
             n_sensors = len(spec.model.sensors)
             streams = seq.spawn(n_sensors + 2)
             robot = Robot(i, spec, self.world, [np.random.default_rng(s) for s in streams[:n_sensors]])
             robot.drive.rng = np.random.default_rng(streams[n_sensors + 1])
             self.robots.append(robot)
+            if spec.behavior is not None:   # the behaviour draws from the controller's stream
+                behavior_rngs[i] = np.random.default_rng(streams[n_sensors])
             self._setup_controller(robot, spec.controller, np.random.default_rng(streams[n_sensors]))
         self.robot_by_name = {r.name: r for r in self.robots}
+        #: the obstacles and robots that behaviours move (arena.behaviors), or None
+        self.movers = Movers.of(self.world, self.robots, self.seed, self.dt, behavior_rngs)
+        if self.movers is not None:
+            for index, controller in self.movers.controllers.items():
+                self.attach_controller(self.robots[index], controller, rng=behavior_rngs[index])
         self.substeps = self._physics_substeps()
         self.world.space.on_collision(COLLISION_ROBOT, None, begin=self._on_robot_contact)
         record = scenario.record
@@ -96,6 +107,8 @@ class Simulation:
         #: match's :class:`arena.game.Game`); sections observe the run through the hooks below
         self.sections: dict[str, Any] = {name: SECTIONS.get(name)(section, self)
                                          for name, section in scenario.sections.items()}
+        if scenario.world.generate is not None:
+            self.emit("generated", obstacles=generated, asked=scenario.world.generate.count)
         for robot in self.robots:
             for sensor in robot.sensors:
                 sensor.attach(robot, self.dt)
@@ -111,9 +124,8 @@ class Simulation:
                 if self.sensor_log is not None:
                     self._log_reading(robot, sensor)
             self._record(robot)
-            if self.goal_reached(robot):
-                self.finish(robot, "reached_goal")
-                robot.time_to_goal = 0.0
+            while robot.status == "running" and self.goal_reached(robot):   # starts on its goal(s)
+                self._reach_goal(robot)
 
     # construction helpers -------------------------------------------------------------------
     def _physics_substeps(self) -> int:
@@ -150,7 +162,8 @@ class Simulation:
         info = RobotInfo(
             name=robot.name, drive=robot.model.drive, sensors=robot.sensor_specs(),
             goal=robot.goal, rng=controller.rng, radius=robot.radius, dt=self.dt, start=robot.start,
-            world_map=self.world.occupancy, world_size=self.world.size, period=robot.controller_period * self.dt)
+            world_map=self.world.occupancy, world_size=self.world.size, period=robot.controller_period * self.dt,
+            goals=robot.goals)
         robot.controller = controller
         if not isinstance(controller, FunctionController):
             controller.reset(info)
@@ -209,6 +222,19 @@ class Simulation:
         x, y, _ = robot.pose
         return math.hypot(x - robot.goal[0], y - robot.goal[1]) <= self.goal_tolerance
 
+    def _reach_goal(self, robot: Robot, reason: str = "") -> None:
+        """``robot`` is at its current goal: on to the next (a ``goal_reached`` event), or,
+        at the last, it has ``reached_goal``."""
+        k = robot.goal_index
+        robot.goal_times[k] = self.t
+        if k + 1 < len(robot.goals):
+            self.emit("goal_reached", robot=robot.name, index=k, goal=list(robot.goal))
+            robot.goal_index = k + 1
+            robot.goal = robot.goals[k + 1]
+            return
+        robot.time_to_goal = self.t
+        self.finish(robot, "reached_goal", reason)
+
     @property
     def running(self) -> bool:
         if self.finished:
@@ -226,6 +252,8 @@ class Simulation:
         robots = self.robots
         teleop = self.teleop
         steps = self.steps
+        if self.movers is not None:
+            self.movers.step(steps, self.t)
         for robot in robots:
             if robot.status != "running":
                 continue
@@ -261,8 +289,7 @@ class Simulation:
                         if self.sensor_log is not None:
                             self._log_reading(robot, sensor)
                 if robot.status == "running" and robot.goal is not None and self.goal_reached(robot):
-                    robot.time_to_goal = self.t
-                    self.finish(robot, "reached_goal")
+                    self._reach_goal(robot)
                 if not steps % trajectories[robot.name].every:
                     self._record(robot)
             if self.world.zones:
@@ -295,7 +322,8 @@ class Simulation:
                 status=r.status, time_to_goal=r.time_to_goal, path_length=r.path_length,
                 collisions=r.collisions, final_pose=tuple(float(v) for v in r.pose),
                 trajectory=self.trajectories[r.name].array(), reason=r.reason, error=r.error,
-                score=self.scores.get(r.name), trajectory_columns=("t", "x", "y", "theta", *r.drive.state_columns))
+                score=self.scores.get(r.name), trajectory_columns=("t", "x", "y", "theta", *r.drive.state_columns),
+                goals=tuple(zip(r.goals, r.goal_times)) if len(r.goals) > 1 else ())
         return RunResult(scenario=self.name, seed=self.seed, sim_time=round(self.t, 9),
                          wall_time=self.wall_time, steps=self.steps, robots=robots,
                          events=list(self.events), scores=dict(self.scores), ranking=list(self.ranking),
@@ -330,7 +358,8 @@ class Simulation:
             else:
                 reason = command.reason
             if status == "reached_goal":
-                robot.time_to_goal = self.t
+                self._reach_goal(robot, reason)   # the last goal finishes the robot; before it, on to the next
+                return
             self.finish(robot, status, reason)
             return
         robot.drive.command(command)
@@ -350,7 +379,7 @@ class Simulation:
                 return
         if isinstance(done, Done):
             self._command(robot, done)
-        else:
+        if robot.running:   # no Done, or one that only reached a goal before the last
             self.finish(robot, "timeout")
 
     def _record(self, robot: Robot) -> None:

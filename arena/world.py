@@ -112,7 +112,8 @@ class World:
         self.bitmap: OccupancyGrid | None = None
         self.static_polygons: list[Polygon] = []   # static obstacles (not the border)
         self.static_shapes: list[Shape] = []       # their shapes, in the same order
-        self.movables: list[Movable] = []
+        self.movables: list[Movable] = []     # pushable objects and moving obstacles, in file order
+        self.moving: list[Movable] = []       # the moving obstacles (a behaviour moves them)
         self.zones: list[Zone] = []
         self.shape_owner: dict[pymunk.Shape, tuple[str, str]] = {}
         self._segments: list[np.ndarray] = []
@@ -132,6 +133,8 @@ class World:
         for obstacle in spec.obstacles:
             if obstacle.movable:
                 world.add_movable(obstacle, name=obstacle.name)
+            elif obstacle.moving:
+                world.add_moving(obstacle, name=obstacle.name)
             else:
                 world.add_static(obstacle, name=obstacle.name)
         for zone in spec.zones:
@@ -214,6 +217,29 @@ class World:
             self.space.add(joint)
         movable = Movable(name, spec.tag, body, shapes, spec, local_poly)
         self.movables.append(movable)
+        return movable
+
+    def add_moving(self, spec: ObstacleSpec | dict[str, Any], name: str) -> Movable:
+        """Add an obstacle that moves by itself: a kinematic body that the physics moves at the
+        velocity its behaviour sets (:mod:`arena.behaviors`), exactly, pushing what it meets
+        (robots, movable objects) and pushed by nothing; it passes through walls and other
+        moving obstacles unless its behaviour avoids them (``orca`` does).
+
+        It is listed in :attr:`movables` too, so every range sensor sees it where it is."""
+        spec = obstacle_of(spec, name)
+        (cx, cy), local = spec.shape.centred()
+        body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        body.position = (cx, cy)
+        shapes = local.pymunk_shapes(body)
+        self.space.add(body)
+        for piece in shapes:
+            piece.friction = spec.friction
+            piece.collision_type = COLLISION_MOVABLE
+            self.space.add(piece)
+            self.shape_owner[piece] = ("obstacle", name)
+        movable = Movable(name, spec.tag, body, shapes, spec, affinity.translate(spec.shape.geometry(), -cx, -cy))
+        self.movables.append(movable)
+        self.moving.append(movable)
         return movable
 
     # geometry views -------------------------------------------------------------------------------

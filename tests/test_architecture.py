@@ -24,7 +24,7 @@ LAYERS: list[tuple[str, tuple[str, ...]]] = [
     ("base", ("arena/errors.py", "arena/geometry.py", "arena/kinematics.py", "arena/grid.py",
               "arena/expr.py", "arena/controller.py")),
     ("config", ("arena/config/",)),
-    ("plugins", ("arena/shapes/", "arena/drives/", "arena/sensors/")),
+    ("plugins", ("arena/shapes/", "arena/drives/", "arena/sensors/", "arena/behaviors/")),
     ("core", ("arena/world.py", "arena/robot.py", "arena/sim.py", "arena/recording.py")),
     # services, each above the ones it builds on
     ("game", ("arena/game/",)),
@@ -33,7 +33,8 @@ LAYERS: list[tuple[str, tuple[str, ...]]] = [
     ("report", ("arena/report/",)),
     ("view", ("arena/view/",)),
     ("video", ("arena/video.py",)),
-    ("apps", ("arena/gym.py", "arena/bench.py")),
+    ("apps", ("arena/rewards.py", "arena/episodes.py", "arena/spaces.py", "arena/gym.py", "arena/pettingzoo.py",
+              "arena/bench.py")),
     ("cli", ("arena/cli/",)),
     # the package's face: hands on the public API and imports what registers itself
     ("face", ("arena/__init__.py",)),

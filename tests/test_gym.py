@@ -13,7 +13,8 @@ gymnasium = pytest.importorskip("gymnasium")
 import arena  # noqa: E402
 import arena.gym  # noqa: E402
 from arena.errors import ConfigError  # noqa: E402
-from arena.gym import ArenaEnv, _drive_limits, make_vector_env  # noqa: E402
+from arena.gym import ArenaEnv, make_vector_env  # noqa: E402
+from arena.spaces import drive_limits  # noqa: E402
 from gymnasium.utils.env_checker import check_env  # noqa: E402
 
 DIFF = "{type: differential, wheel_radius: 0.05, axle_half_length: 0.15, max_wheel_speed: 20}"
@@ -108,13 +109,13 @@ def test_twist_limits_follow_the_drives_kinematics():
     from arena.drives import DRIVES
     diff = DRIVES.get("differential")({"wheel_radius": 0.05, "axle_half_length": 0.15,
                                        "max_wheel_speed": 20.0, "max_wheel_accel": math.inf})
-    limits = _drive_limits(diff)
+    limits = drive_limits(diff)
     assert limits == pytest.approx({"v": 1.0, "omega": 1.0 / 0.15})
     if "mecanum" not in DRIVES.names():
         pytest.skip("the mecanum drive is not registered")
     mec = DRIVES.get("mecanum")({"wheel_radius": 0.05, "half_wheelbase": 0.15, "half_track": 0.1,
                                  "max_wheel_speed": 20.0, "max_wheel_accel": math.inf})
-    assert _drive_limits(mec) == pytest.approx({"v": 1.0, "omega": 1.0 / 0.25, "vy": 1.0})
+    assert drive_limits(mec) == pytest.approx({"v": 1.0, "omega": 1.0 / 0.25, "vy": 1.0})
 
 
 def test_actions_move_the_robot_as_the_kinematics_say(tmp_path):

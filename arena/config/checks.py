@@ -22,17 +22,20 @@ from __future__ import annotations
 import math
 from typing import Any, Mapping, Sequence
 
-from .registry import SECTIONS
+import shapely
+
+from .registry import BEHAVIORS, SECTIONS
 from .robot import RobotSpec
 from .world import WorldSpec
 
-__all__ = ["check_placement", "check_sections"]
+__all__ = ["check_placement", "check_sections", "check_behaviors"]
 
 
 def check_placement(world: WorldSpec, robots: Sequence[RobotSpec]) -> None:
     """Every robot inside the world, clear of obstacles and the border, and of the robots before it."""
     w, h = world.size
     placed: list[tuple[str, float, float, float]] = []
+    moving = [(o.name, o.shape.circle() or o.shape.geometry()) for o in world.moving_obstacles]
     for robot in robots:
         x, y, _ = robot.pose
         radius = robot.model.shape.bounding_radius
@@ -44,6 +47,11 @@ def check_placement(world: WorldSpec, robots: Sequence[RobotSpec]) -> None:
         for name, ox, oy, r in placed:
             if math.hypot(ox - x, oy - y) < r + radius:
                 raise where.error(f"robot {robot.name!r} overlaps robot {name!r}", [x, y])
+        for name, outline in moving:
+            gap = (math.hypot(outline[0] - x, outline[1] - y) - outline[2] if isinstance(outline, tuple)
+                   else outline.distance(shapely.Point(x, y)))
+            if gap < radius:
+                raise where.error(f"robot {robot.name!r} overlaps the moving obstacle {name!r} where it starts", [x, y])
         placed.append((robot.name, x, y, radius))
 
 
@@ -54,3 +62,12 @@ def check_sections(sections: Mapping[str, Any], scenario: Any) -> None:
         check = getattr(SECTIONS.get(name), "check", None)
         if check is not None:
             check(section, scenario)
+
+
+def check_behaviors(scenario: Any) -> None:
+    """Each behaviour's own check against the whole scenario (e.g. ``follow`` names a robot
+    or a moving obstacle the scenario has): the registered class's ``check(spec, where, scenario)``."""
+    owners = [(o.behavior, o.source) for o in scenario.world.obstacles if o.behavior is not None]
+    owners += [(r.behavior, r.source) for r in scenario.robots if r.behavior is not None]
+    for spec, source in owners:
+        BEHAVIORS.get(spec.type).check(spec, source.child("behavior"), scenario)

@@ -24,7 +24,7 @@ from typing import Any, Callable, TypeVar
 
 from .schema import Mapping
 
-__all__ = ["Registry", "DRIVES", "SENSORS", "SHAPES", "SECTIONS"]
+__all__ = ["Registry", "DRIVES", "SENSORS", "SHAPES", "SECTIONS", "BEHAVIORS"]
 
 T = TypeVar("T")
 
@@ -68,6 +68,9 @@ DRIVES = Registry("drive")
 SENSORS = Registry("sensor")
 #: shapes of obstacles, zones and robots by their ``type`` (:mod:`arena.shapes`)
 SHAPES = Registry("shape")
+#: behaviours that move an obstacle or a robot without a controller, by ``behavior.type``
+#: (:mod:`arena.behaviors`)
+BEHAVIORS = Registry("behavior")
 #: top-level scenario sections that a service adds, by their key (``game``: :mod:`arena.game`);
 #: the class is built as ``cls(section, sim)`` for a simulation whose scenario has the section
 SECTIONS = Registry("scenario section")

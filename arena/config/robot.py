@@ -23,6 +23,7 @@ from typing import Any
 
 from ..geometry import Pose
 from .defaults import DEFAULTS
+from .behavior import BehaviorSpec, behavior_schema
 from .registry import DRIVES, SENSORS
 from .schema import Either, Field, KeywordArgs, ListOf, Mapping, Number, Pose as PoseSpec, Str, Typed, Vec
 from .specs import Build, Params, Source, dump, frozen, spec_dict
@@ -160,7 +161,8 @@ class ControllerRef:
 
 @dataclass(frozen=True)
 class RobotSpec:
-    """One robot of a scenario: its name, model, start pose, goal, controller, team, colour."""
+    """One robot of a scenario: its name, model, start pose, goal (or several ``goals``, reached
+    in order), controller or behaviour, team, colour."""
 
     name: str | None
     model: ModelSpec
@@ -169,12 +171,27 @@ class RobotSpec:
     controller: ControllerRef | None = None
     team: str | None = None
     color: str | None = None
+    goals: tuple[tuple[float, float], ...] | None = None
+    behavior: BehaviorSpec | None = None
     source: Source = field(default_factory=Source, compare=False)
 
     @classmethod
     def build(cls, checked: dict, source: Source) -> "RobotSpec":
+        if checked["goal"] is not None and checked["goals"] is not None:
+            raise source.child("goals").error("give either goal (one) or goals (several, reached in order)")
+        if checked["controller"] is not None and checked["behavior"] is not None:
+            raise source.child("behavior").error("give either a controller or a behavior, not both")
+        goals = tuple(checked["goals"]) if checked["goals"] is not None else None
         return cls(name=checked["name"], model=checked["model"], pose=Pose(*checked["pose"]), goal=checked["goal"],
-                   controller=checked["controller"], team=checked["team"], color=checked["color"], source=source)
+                   controller=checked["controller"], team=checked["team"], color=checked["color"], goals=goals,
+                   behavior=checked["behavior"], source=source)
+
+    @property
+    def goal_sequence(self) -> tuple[tuple[float, float], ...]:
+        """Every goal of the robot in the order it reaches them (``goals``, or ``goal`` alone)."""
+        if self.goals is not None:
+            return self.goals
+        return () if self.goal is None else (self.goal,)
 
     def to_dict(self) -> dict[str, Any]:
         return spec_dict(self, robot_schema())
@@ -211,7 +228,9 @@ def robot_schema() -> Build:
         "model": Field(robot_model_schema()),
         "pose": Field(PoseSpec(), doc="[x, y, heading_deg]"),
         "goal": Field(Vec(2), None),
+        "goals": Field(ListOf(Vec(2), min_len=1), None, "[[x, y], ...] reached in order"),
         "controller": Field(Build(_CONTROLLER, ControllerRef.build), None),
+        "behavior": Field(behavior_schema(), None, "moves the robot without a controller (arena.behaviors)"),
         "team": Field(Str(), None),
         "color": Field(Str(), None),
     }, name="robot"), RobotSpec.build)

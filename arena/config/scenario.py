@@ -30,7 +30,7 @@ from types import MappingProxyType
 from typing import Any, Sequence
 
 from ..errors import ConfigError
-from .checks import check_placement, check_sections
+from .checks import check_behaviors, check_placement, check_sections
 from .defaults import DEFAULTS
 from .registry import SECTIONS
 from .robot import RobotSpec, robot_model_schema, robot_schema
@@ -302,6 +302,7 @@ def _finish(doc: Any, file: str | None, overrides: dict[str, Any] | None) -> Sce
         Path(file).stem if file and not file.startswith("<") else "scenario")
     spec = replace(spec, name=name, robots=tuple(robots))
     check_placement(spec.world, spec.robots)
+    check_behaviors(spec)
     check_sections(spec.sections, spec)
     return spec
 

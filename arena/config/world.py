@@ -26,6 +26,8 @@ from shapely.geometry import Polygon, box
 
 from ..grid import OccupancyGrid, grid_rectangles
 from .defaults import DEFAULTS
+from .behavior import BehaviorSpec, behavior_schema
+from .generate import GENERATE_SCHEMA, GenerateSpec, place_obstacles
 from .maps import MAP_SCHEMA, load_bitmap_map
 from .registry import SHAPES
 from .schema import Bool, Ctx, Either, Field, FilePath, ListOf, Mapping, Number, Str, Typed, Vec
@@ -76,6 +78,7 @@ OBSTACLE_FIELDS = {
     "mass": Field(Number(gt=0), DEFAULTS["movable_mass"], "[kg], movable only"),
     "floor_friction": Field(Number(ge=0), DEFAULTS["movable_floor_friction"],
                             "Coulomb coefficient against the floor, movable only"),
+    "behavior": Field(behavior_schema(), None, "moves by itself (arena.behaviors); not with movable"),
 }
 ZONE_FIELDS = {
     "name": Field(Str(), doc="zone name used in events and game rules"),
@@ -94,13 +97,22 @@ class ObstacleSpec:
     movable: bool = False
     mass: float = DEFAULTS["movable_mass"]
     floor_friction: float = DEFAULTS["movable_floor_friction"]
+    behavior: BehaviorSpec | None = None
     source: Source = field(default_factory=Source, compare=False)
 
     @classmethod
     def build(cls, checked: dict, source: Source) -> "ObstacleSpec":
+        if checked["movable"] and checked["behavior"] is not None:
+            raise source.child("behavior").error(
+                "an obstacle with a behavior moves by itself: it cannot also be movable (pushed)")
         return cls(shape=checked["shape"], name=checked["name"], tag=checked["tag"], friction=checked["friction"],
                    movable=checked["movable"], mass=checked["mass"], floor_friction=checked["floor_friction"],
-                   source=source)
+                   behavior=checked["behavior"], source=source)
+
+    @property
+    def moving(self) -> bool:
+        """True when the obstacle moves by itself (it has a behaviour)."""
+        return self.behavior is not None
 
     def to_dict(self) -> dict[str, Any]:
         return {**self.shape.to_dict(), **spec_dict(self, Mapping(OBSTACLE_FIELDS), skip=("shape",))}
@@ -161,32 +173,52 @@ class WorldSpec:
     zones: tuple[ZoneSpec, ...] = ()
     name: str | None = None
     description: str | None = None
+    generate: GenerateSpec | None = None
     source: Source = field(default_factory=Source, compare=False)
 
     @classmethod
     def build(cls, checked: dict, source: Source) -> "WorldSpec":
         # unnamed obstacles are named as the events report them: object<k> (the k-th movable
-        # one) or obstacle<i> (the i-th entry)
-        obstacles, movables = [], 0
+        # one), mover<k> (the k-th moving one) or obstacle<i> (the i-th entry)
+        obstacles, movables, movers = [], 0, 0
         for i, o in enumerate(checked["obstacles"]):
             if o.name is None:
-                o = replace(o, name=f"object{movables}" if o.movable else f"obstacle{i}")
+                o = replace(o, name=f"object{movables}" if o.movable else f"mover{movers}" if o.moving
+                            else f"obstacle{i}")
             movables += o.movable
+            movers += o.moving
             obstacles.append(o)
         return cls(size=tuple(checked["size"]), border=checked["border"], border_thickness=checked["border_thickness"],
                    map=checked["map"], obstacles=tuple(obstacles), zones=tuple(checked["zones"]),
-                   name=checked["name"], description=checked["description"], source=source)
+                   name=checked["name"], description=checked["description"], generate=checked["generate"],
+                   source=source)
+
+    def generated(self, robots: Any, seed: int) -> tuple["WorldSpec", int]:
+        """This world with the obstacles of its ``generate:`` section drawn from ``seed``
+        (:mod:`arena.config.generate`) after its own, named ``generated<k>``, and how many
+        were placed; the world itself when it has no such section."""
+        if self.generate is None:
+            return self, 0
+        shapes = place_obstacles(self, robots, seed)
+        added = tuple(ObstacleSpec(shape=s, name=f"generated{k}", source=self.generate.source)
+                      for k, s in enumerate(shapes))
+        return replace(self, obstacles=self.obstacles + added, generate=None), len(shapes)
 
     def to_dict(self) -> dict[str, Any]:
         return spec_dict(self, world_schema())
 
     @property
     def static_obstacles(self) -> list[ObstacleSpec]:
-        return [o for o in self.obstacles if not o.movable]
+        return [o for o in self.obstacles if not o.movable and not o.moving]
 
     @property
     def movable_obstacles(self) -> list[ObstacleSpec]:
         return [o for o in self.obstacles if o.movable]
+
+    @property
+    def moving_obstacles(self) -> list[ObstacleSpec]:
+        """Obstacles that move by themselves (with a ``behavior``), in file order."""
+        return [o for o in self.obstacles if o.moving]
 
     @staticmethod
     def static_geometry(obstacle: ObstacleSpec) -> Polygon:
@@ -232,4 +264,5 @@ def world_schema() -> Build:
                            MapSpec.build), None),
         "obstacles": Field(ListOf(Build(ShapeOf(OBSTACLE_FIELDS, "obstacle type"), ObstacleSpec.build)), []),
         "zones": Field(ListOf(Build(ShapeOf(ZONE_FIELDS, "zone type"), ZoneSpec.build)), []),
+        "generate": Field(GENERATE_SCHEMA, None, "obstacles drawn from the run's seed (arena.config.generate)"),
     }, name="world"), WorldSpec.build)

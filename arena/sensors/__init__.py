@@ -2,7 +2,8 @@
 
 Types: ``pose`` (ground truth), ``lidar``, ``sonar``, ``ir`` (range sensors on the one
 batched ray caster, :mod:`arena.sensors.raycast`), ``bump_ring``, ``encoders``, ``gps``,
-``compass``, ``imu``; ``objects`` (the game layer's ground-truth tracker). Every sensor
+``compass``, ``imu``; ``objects`` (the game layer's ground-truth tracker); ``fov`` (an object
+detector limited by range, field of view and occlusion). Every sensor
 samples a :class:`~arena.sensors.frame.SensingFrame`, the world as the simulation sees it
 in one step; no sensor imports the simulation or the robot modules.
 """
@@ -21,6 +22,7 @@ from .gps import GPS  # noqa: E402
 from .compass import Compass  # noqa: E402
 from .imu import IMU  # noqa: E402
 from .objects import ObjectsSensor  # noqa: E402  (the game layer's ground-truth sensor)
+from .fov import FOVSensor  # noqa: E402
 
 __all__ = ["SENSORS", "Sensor", "SensingFrame", "PoseSensor", "Lidar", "Sonar", "IR", "BumpRing", "WheelEncoders",
-           "GPS", "Compass", "IMU", "ObjectsSensor"]
+           "GPS", "Compass", "IMU", "ObjectsSensor", "FOVSensor"]

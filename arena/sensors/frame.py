@@ -57,7 +57,7 @@ class SensingFrame:
         t: simulated time [s] of this frame.
         step: physics steps taken so far.
         poses: ``poses[i]`` is robot ``i``'s ``(x, y, theta)`` this step (robot index order).
-        robot_names, robot_teams: per robot index, fixed for the run.
+        robot_names, robot_teams, robot_radii: per robot index, fixed for the run.
     """
 
     def __init__(self, world: "World", robots: Sequence[Any]) -> None:
@@ -70,6 +70,8 @@ class SensingFrame:
         self._batch_serial = -1
         self.robot_names: tuple[str, ...] = tuple(r.name for r in robots)
         self.robot_teams: tuple[str | None, ...] = tuple(getattr(r, "team", None) for r in robots)
+        #: each robot's inscribed radius (centre to outline) [m]
+        self.robot_radii: tuple[float, ...] = tuple(float(getattr(r, "inner_radius", 0.0)) for r in robots)
         self._robots = tuple(robots)
         self.t = 0.0
         self.step = 0

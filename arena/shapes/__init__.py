@@ -11,5 +11,6 @@ from .base import Shape, convex_pieces
 from .circle import Circle
 from .polygon import Polygon
 from .rect import Rect
+from .line import Line
 
-__all__ = ["SHAPES", "Shape", "Circle", "Rect", "Polygon", "convex_pieces"]
+__all__ = ["SHAPES", "Shape", "Circle", "Rect", "Polygon", "Line", "convex_pieces"]

@@ -1,0 +1,64 @@
+"""Behaviours as a file describes them: ``behavior: {type: waypoints, points: [...], ...}``.
+
+An obstacle or a robot may carry a ``behavior:``; its ``type`` names a registered behaviour
+(:data:`~arena.config.registry.BEHAVIORS`, :mod:`arena.behaviors`), whose schema checks the
+other keys. The spec is a read-only mapping of the validated keys, like a drive's.
+
+>>> from arena.config.schema import Ctx
+>>> from arena.behaviors import BEHAVIORS   # registers the built-in behaviours
+>>> spec = behavior_schema().check({"type": "waypoints", "points": [[1, 1], [2, 1]]}, Ctx())
+>>> spec.type, spec["points"], spec.to_dict()
+('waypoints', [(1.0, 1.0), (2.0, 1.0)], {'type': 'waypoints', 'points': [[1.0, 1.0], [2.0, 1.0]]})
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any
+
+from .registry import BEHAVIORS
+from .schema import Field, Number, Typed
+from .specs import Build, Params, Source, dump, frozen
+
+__all__ = ["BehaviorSpec", "behavior_schema", "behavior_fields"]
+
+
+def behavior_fields(default_rate: float | None, speed: float | None = 0.5, points: bool = False) -> dict[str, Field]:
+    """Keys every behaviour accepts: ``rate`` [Hz] (how often it decides; default every step
+    when None); for behaviours that move at a speed, ``speed`` [m/s]; for those that go to
+    points, ``tolerance`` [m] (how near a robot must come; an obstacle lands on them)."""
+    fields = {"rate": Field(Number(gt=0), default_rate,
+                            "[Hz] how often it decides; default " + (
+                                "every step" if default_rate is None else f"{default_rate:g} Hz"))}
+    if speed is not None:
+        fields["speed"] = Field(Number(gt=0), speed, "[m/s] top speed")
+    if points:
+        fields["tolerance"] = Field(Number(gt=0), 0.05, "[m] a robot this near a point is on it")
+    return fields
+
+
+@dataclass(frozen=True, eq=False)
+class BehaviorSpec(Params):
+    """An obstacle's or a robot's behaviour: its registered ``type`` and validated keys."""
+
+    type: str
+    params: MappingProxyType
+    source: Source = field(default_factory=Source)
+
+    @classmethod
+    def build(cls, checked: dict, source: Source) -> "BehaviorSpec":
+        return cls(checked["type"], frozen({k: v for k, v in checked.items() if k != "type"}), source)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"type": self.type, **dump(BEHAVIORS.schemas()[self.type], dict(self.params))}
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, BehaviorSpec) and (self.type, dict(self.params)) == (other.type, dict(other.params))
+
+    __hash__ = None  # type: ignore[assignment]
+
+
+def behavior_schema() -> Build:
+    """A ``behavior:`` mapping: a :class:`BehaviorSpec`."""
+    return Build(Typed(BEHAVIORS.schemas, "behavior type"), BehaviorSpec.build)

@@ -1,0 +1,206 @@
+"""The multi-agent API (arena/pettingzoo.py) and episode variation in both envs.
+
+PettingZoo's own checkers on the three games (parallel and AEC forms, seeding), the Gym
+checker on an env whose ``reset(options=...)`` moves the goal, the same seed giving the same
+episode in both APIs, reward presets, ``render_fps``, the ``play`` key map, and bad options.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import warnings
+
+import numpy as np
+import pytest
+
+pytest.importorskip("gymnasium")
+pettingzoo = pytest.importorskip("pettingzoo")
+
+from gymnasium.utils.env_checker import check_env  # noqa: E402
+from pettingzoo.test import api_test, parallel_api_test, parallel_seed_test  # noqa: E402
+
+from arena.config import load_scenario  # noqa: E402
+from arena.errors import ConfigError  # noqa: E402
+from arena.gym import ArenaEnv  # noqa: E402
+from arena.pettingzoo import ArenaParallelEnv, aec_env  # noqa: E402
+from arena.rewards import make_reward  # noqa: E402
+
+GAMES = ["worlds/games/sumo.yaml", "worlds/games/pucks.yaml", "worlds/games/race.yaml"]
+
+GOAL_SCENARIO = """
+name: goal-test
+max_time: 20
+world: {size: [6, 4], obstacles: [{type: rect, center: [3, 3.5], size: [1, 0.2]}]}
+robots:
+  - name: agent
+    pose: [1, 1, 0]
+    goal: [5, 1]
+    model: {shape: {type: circle, radius: 0.15},
+            drive: {type: differential, wheel_radius: 0.05, axle_half_length: 0.1, max_wheel_speed: 20},
+            sensors: [{type: pose}]}
+"""
+
+
+@pytest.fixture
+def goal_file(tmp_path):
+    path = tmp_path / "goal.yaml"
+    path.write_text(GOAL_SCENARIO)
+    return str(path)
+
+
+@pytest.mark.parametrize("game", GAMES)
+def test_pettingzoo_parallel_and_aec_api(game):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")   # the checkers' own advice (agent names, an unknown option)
+        parallel_api_test(ArenaParallelEnv(game), num_cycles=200)
+        api_test(aec_env(game), num_cycles=100)
+        parallel_seed_test(lambda: ArenaParallelEnv(game), num_cycles=30)
+
+
+def four_robot_sumo(teams: bool) -> dict:
+    """Sumo with two more robots (north, south), in teams red (east, north) and blue."""
+    spec = load_scenario("worlds/games/sumo.yaml").to_dict()
+    north = {**copy.deepcopy(spec["robots"][0]), "name": "north", "pose": [2.5, 3.3, -90]}
+    south = {**copy.deepcopy(spec["robots"][1]), "name": "south", "pose": [2.5, 1.7, 90]}
+    spec["robots"] += [north, south]
+    if teams:
+        for robot, team in zip(spec["robots"], ["red", "blue", "red", "blue"]):
+            robot["team"] = team
+    spec["game"]["end"] = [{"type": "last_standing"}, {"type": "time_limit", "time": 30}]
+    return spec
+
+
+def test_teams_are_agents_with_dict_spaces():
+    env = ArenaParallelEnv(four_robot_sumo(teams=True), agents="teams")
+    assert env.possible_agents == ["red", "blue"]
+    assert list(env.action_space("red").spaces) == ["east", "north"]
+    obs, _ = env.reset(seed=3)
+    assert list(obs["blue"]) == ["west", "south"] and env.observation_space("blue").contains(obs["blue"])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        parallel_api_test(ArenaParallelEnv(four_robot_sumo(teams=True), agents="teams"), num_cycles=100)
+        parallel_api_test(ArenaParallelEnv(four_robot_sumo(teams=False)), num_cycles=100)
+
+
+def test_an_eliminated_robot_leaves_the_agents():
+    """Sumo: drive one robot out of the ring; it and then the match end, and the env's
+    ``agents`` empties after that step."""
+    env = ArenaParallelEnv("worlds/games/sumo.yaml")
+    env.reset(seed=0)
+    for _ in range(200):
+        actions = {"east": np.array([1.0, 0.0]), "west": np.array([0.0, 0.0])}   # east drives west...
+        obs, rewards, terminated, truncated, infos = env.step({a: actions[a] for a in env.agents})
+        if not env.agents:
+            break
+    assert env.agents == []
+    assert terminated == {"east": True, "west": True} and truncated == {"east": False, "west": False}
+    assert rewards["east"] != 0.0 or rewards["west"] != 0.0   # someone left the ring: a penalty
+    assert infos["east"]["reason"]
+
+
+def test_gym_check_env_with_options_that_move_the_goal(goal_file):
+    env = ArenaEnv(goal_file, reward=["progress_to_goal", "reach_goal"])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        check_env(env, skip_render_check=True)
+    env.reset(seed=1, options={"goal": [1, 3]})
+    assert env.sim.robot("agent").goal == (1.0, 3.0)
+    # drive straight up at the new goal: progress is the distance covered towards it
+    obs, reward, *_ = env.step(np.array([1.0, 0.0]))   # heading 0: moving along x first
+    env.reset(seed=1, options={"goal": [1, 3], "pose": [1, 1, 90]})
+    total = 0.0
+    for _ in range(200):
+        obs, reward, terminated, truncated, info = env.step(np.array([0.5, 0.0]))
+        total += reward
+        if terminated or truncated:
+            break
+    assert info["status"] == "reached_goal"
+    assert total == pytest.approx(2.0 + 1.0, abs=0.12)   # 2 m of progress (to within the tolerance) + 1 goal
+
+
+def test_same_seed_same_episode_in_both_apis(goal_file):
+    def gym_run(seed):
+        env = ArenaEnv("worlds/games/sumo.yaml", robot="east")
+        env.action_space.seed(seed)
+        obs, _ = env.reset(seed=seed)
+        out = [obs["pose"]]
+        for _ in range(30):
+            obs, r, te, tr, _ = env.step(env.action_space.sample())
+            out.append(obs["pose"])
+        return np.array(out)
+
+    def pz_run(seed):
+        env = ArenaParallelEnv("worlds/games/sumo.yaml")
+        for a in env.possible_agents:
+            env.action_space(a).seed(seed)
+        obs, _ = env.reset(seed=seed)
+        out = [obs["east"]["pose"]]
+        for _ in range(30):
+            obs, *_ = env.step({a: env.action_space(a).sample() for a in env.agents})
+            out.append(obs["east"]["pose"])
+        return np.array(out)
+    assert np.array_equal(gym_run(4), gym_run(4))
+    assert np.array_equal(pz_run(4), pz_run(4))
+    assert not np.array_equal(pz_run(4), pz_run(5))
+
+
+def test_reset_options_are_checked():
+    env = ArenaEnv("worlds/games/race.yaml")
+    with pytest.raises(ConfigError, match=r"options.pose: expected a pose"):
+        env.reset(options={"pose": "north"})
+    r1 = env.sim.robot("r1").start
+    with pytest.raises(ConfigError, match="robot 'r2' overlaps robot 'r1'"):
+        env.reset(options={"robots": {"r2": {"pose": [r1.x, r1.y, 0]}}})
+    with pytest.raises(ConfigError, match="outside the world"):
+        env.reset(options={"pose": [-1, 1, 0]})
+    with pytest.raises(ConfigError, match="no robot named 'r9'"):
+        env.reset(options={"robots": {"r9": {"pose": [1, 1, 0]}}})
+    with pytest.warns(UserWarning, match="'goals_' is not arena's.*did you mean 'goals'"):
+        env.reset(options={"goals_": [[1, 1]]})
+
+
+def test_render_fps_follows_the_control_period_and_keys_drive(goal_file):
+    env = ArenaEnv(goal_file, control_period=0.05)
+    assert env.metadata["render_fps"] == pytest.approx(20.0)
+    assert ArenaParallelEnv("worlds/games/sumo.yaml", control_period=0.2).metadata["render_fps"] == pytest.approx(5.0)
+    keys = env.get_keys_to_action()
+    assert keys[(ord("w"),)].tolist() == [1.0, 0.0]
+    assert keys[(ord("a"), ord("w"))].tolist() == [1.0, 1.0]
+    assert (ord("s"), ord("w")) not in keys
+    assert all(env.action_space.contains(a) for a in keys.values())
+
+
+def test_reward_presets():
+    env = ArenaEnv(GOAL_SCENARIO_FILE := _write(GOAL_SCENARIO.replace("goal: [5, 1]", "goals: [[2, 1], [3, 1]]")),
+                   reward={"collision_penalty": 2.0, "reach_goal": 1.0})
+    env.reset(seed=0)
+    total, rewards = 0.0, []
+    for _ in range(120):
+        obs, reward, terminated, truncated, info = env.step(np.array([0.5, 0.0]))
+        rewards.append(reward)
+        if terminated:
+            break
+    assert info["status"] == "reached_goal"
+    assert sorted(r for r in rewards if r) == [1.0, 1.0]   # each goal once, no contact
+    assert make_reward(None, env.sim, env.sim.robot("agent")).weights == {"progress_to_goal": 1.0, "reach_goal": 1.0}
+    with pytest.raises(ValueError, match="unknown reward preset 'speed'"):
+        make_reward("speed")
+    del GOAL_SCENARIO_FILE
+
+
+def _write(text: str) -> str:
+    import tempfile
+    handle = tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False)
+    handle.write(text)
+    handle.close()
+    return handle.name
+
+
+def test_rgb_render_of_the_parallel_env():
+    pytest.importorskip("pygame")
+    env = ArenaParallelEnv("worlds/games/sumo.yaml", render_mode="rgb_array", render_size=(96, 64))
+    env.reset(seed=0)
+    frame = env.render()
+    assert frame.shape == (64, 96, 3) and frame.dtype == np.uint8 and frame.std() > 0
+    assert env.state().shape == (2, 3) and math.isfinite(float(env.state().sum()))
