@@ -112,6 +112,8 @@ class SplineFollow(NavController):
                  spacing: float = 0.05, tolerance: float = 0.05, **params: Any) -> None:
         super().__init__(**params)
         self.waypoints = [tuple(map(float, w)) for w in waypoints] if waypoints else None
+        if self.waypoints is not None and not all(map(math.isfinite, sum(self.waypoints, ()))):
+            raise arena.ControllerError(f"SplineFollow: waypoints must be finite, got {waypoints!r}")
         self.lookahead, self.spacing = float(lookahead), float(spacing)
         if not (self.lookahead > 0 and self.spacing > 0 and tolerance > 0):
             raise arena.ControllerError("SplineFollow: lookahead, spacing and tolerance must be > 0")
