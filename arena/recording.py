@@ -358,6 +358,9 @@ class RunResult:
     ranking: list[str] = field(default_factory=list)
     #: record: {sensors: true}: every reading (a :class:`SensorRecords`, or a list of entries)
     sensors: Sequence[dict[str, Any]] = field(default_factory=list)
+    #: robot name -> its deviation from a reference curve (``arena run --reference``;
+    #: :meth:`arena.report.Reference.deviation`): file, max_deviation, mean_deviation [m], ...
+    reference: dict[str, dict[str, Any]] = field(default_factory=dict)
 
     def to_dict(self, wall_time: bool = True) -> dict[str, Any]:
         """The result as plain data (the sensor log, if any, as a list of entries)."""
@@ -377,6 +380,8 @@ class RunResult:
             out["ranking"] = self.ranking
         if self.sensors:
             out["sensors"] = sensors
+        if self.reference:
+            out["reference"] = self.reference
         if wall_time:
             out["wall_time"] = self.wall_time
         return out

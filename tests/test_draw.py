@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 
 import arena
-from arena.draw import Camera, Layers, RecordingCanvas, Scene, wheel_pairs, hud_lines, robot_color, wheel_layout
+from arena.draw import (Camera, Layers, RecordingCanvas, Scene, hud_lines, resolve_color, robot_color, wheel_layout,
+                        wheel_pairs)
 from arena.shapes import Polygon
 from arena.kinematics import ackermann_wheel_angles
 
@@ -50,7 +51,9 @@ def test_lidar_rays_end_on_the_walls_from_the_mount():
     expected = {(1.1, 0.0), (4.0, 1.5), (1.1, 3.0), (0.0, 1.5)}
     got = {tuple(np.round(p, 6)) for p in ends}
     assert got == expected
-    assert kwargs["color"] == "ray"
+    # beams in the robot's own colour, translucent; hits as opaque dots of the same hue
+    r, g, b, a = resolve_color(kwargs["color"])
+    assert (r, g, b) == resolve_color(robot_color(sim.robots[0]))[:3] and 0 < a < 255
     points = _record(sim).of_kind("points")
     assert {tuple(np.round(p, 6)) for p in points[0].args[0]} == expected
 
@@ -162,8 +165,11 @@ def test_events_markers_and_latest_polyline():
     assert markers[(1.0, 2.0)] == ("x", "hit_point")
     assert markers[(2.0, 2.5)] == ("+", "leave_point")
     assert markers[(0.5, 0.25)] == ("o", "event")
-    paths = [c for c in canvas.of_kind("polyline") if c.kwargs["color"] == "path"]
+    paths = [c for c in canvas.of_kind("polyline") if c.kwargs.get("dashed")]
     assert len(paths) == 1 and np.asarray(paths[0].args[0]).tolist() == [[0, 0], [1, 1], [2, 1]]
+    assert paths[0].kwargs["color"] == robot_color(sim.robots[0])    # a plan in its robot's colour
+    waypoints = [(c.args[0], c.args[1]) for c in canvas.of_kind("marker") if c.kwargs["color"] == robot_color(sim.robots[0])]
+    assert waypoints == [(1.0, 1.0), (2.0, 1.0)]
 
 
 def test_robot_body_heading_and_differential_wheels():
@@ -171,7 +177,9 @@ def test_robot_body_heading_and_differential_wheels():
     canvas = _record(sim)
     color = robot_color(sim.robots[0])
     assert [c.args for c in canvas.of_kind("circle") if c.kwargs["fill"] == color] == [((2.0, 1.0), 0.2)]
-    heading = [c for c in canvas.of_kind("segments") if c.kwargs["color"] == "heading"][0]
+    # the heading line contrasts with the body: light on the first robot's dark blue
+    heading = [c for c in canvas.of_kind("segments") if c.kwargs["color"] in ("heading", "heading_light")][0]
+    assert heading.kwargs["color"] == "heading_light"
     assert np.asarray(heading.args[0])[0] == pytest.approx([2.0, 1.0, 2.0, 1.2])
     wheels = [np.asarray(c.args[0]).mean(axis=0) for c in canvas.of_kind("polygon") if c.kwargs["fill"] == "wheel"]
     # body (0, ±L) turned by 90°: world (2 ∓ L, 1)

@@ -10,14 +10,57 @@ from ..batch import load_experiment
 from ..config.scenario import parse_overrides, robot_model_schema
 from ..config.schema import Ctx
 from ..config.yamlio import load_file
+from ..draw import LAYER_NAMES, Layers
 from ..errors import ConfigError
-from ..report import plot_run
-from ..sim import load
-from ..report import print_table
+from ..report import load_reference, print_table, save_run_plot, store_deviation
+from ..sim import Simulation, load
 from ..video import VideoRecorder
 from .registry import COMMANDS, Command
 
-__all__ = ["Run", "Validate", "scenario_overrides"]
+__all__ = ["Run", "Validate", "scenario_overrides", "add_picture_arguments", "video_recorder"]
+
+
+def add_picture_arguments(p: argparse.ArgumentParser, window: bool = False) -> None:
+    """The options of pictures and videos, the same on ``arena run`` and ``arena view``."""
+    p.add_argument("--video", metavar="OUT",
+                   help="record the run as a GIF (or .mp4/.webm/.mkv/.mov through ffmpeg, or a folder of PNGs)")
+    p.add_argument("--fps", type=float, default=20.0, help="video frames per simulated second (default 20)")
+    p.add_argument("--layers", default=None, metavar="LIST",
+                   help="what to draw, e.g. trails,beams,events,zones,grid,hud (exactly those), or changes: "
+                        f"-trails,+grid (layers: {', '.join(LAYER_NAMES)}; beams = sensors)")
+    p.add_argument("--max-rays", type=int, default=None, metavar="N",
+                   help="lidar rays drawn per scan (0: every beam; videos default to 60 rays a frame shared "
+                        "by the scans, at least 8 each; the window draws every beam)")
+    if not window:
+        p.add_argument("--size", type=size_argument, default=None, help="video frame size WxH [px] (default 640 px wide)")
+
+
+def size_argument(text: str) -> tuple[int, int]:
+    """``WxH`` pixels of ``--size``."""
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+        if w < 16 or h < 16:
+            raise ValueError
+        return (w, h)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT in pixels (e.g. 800x800), got {text!r}") from None
+
+
+def picture_layers(args: argparse.Namespace) -> Layers:
+    """The ``--layers`` and ``--max-rays`` options as :class:`~arena.draw.Layers`."""
+    layers = Layers.parse(args.layers)
+    if args.max_rays is not None:
+        if args.max_rays < 0:
+            raise ConfigError("expected a number of rays >= 0", key="--max-rays", found=str(args.max_rays))
+        layers.max_rays = args.max_rays
+    return layers
+
+
+def video_recorder(sim: Simulation, args: argparse.Namespace, follow: str | None = None) -> VideoRecorder:
+    """A recorder of ``--video`` with ``--fps``, ``--size``, ``--layers`` and ``--max-rays``."""
+    layers = picture_layers(args)
+    return VideoRecorder(sim, args.video, fps=args.fps, size=args.size, hud=layers.hud, layers=layers,
+                         max_rays=args.max_rays, follow=follow)
 
 
 def scenario_overrides(args: argparse.Namespace) -> dict:
@@ -43,13 +86,18 @@ class Run(Command):
         p.add_argument("--set", action="append", metavar="KEY=VALUE",
                        help="override a key, e.g. robots[0].pose=[1,2,0]")
         p.add_argument("--out", help="write the RunResult JSON here")
-        p.add_argument("--plot", help="write a picture of the map and trajectories here (PNG)")
-        p.add_argument("--video", help="record the run as a GIF (or MP4 / a folder of PNGs)")
-        p.add_argument("--fps", type=float, default=20.0, help="video frames per simulated second")
+        p.add_argument("--plot", metavar="FILE",
+                       help="write a picture of the map, tracks and events here (.png, .svg or .pdf)")
+        p.add_argument("--reference", metavar="CSV",
+                       help="a reference curve (x, y or t, x, y per line): drawn on --plot, and the first "
+                            "robot's max and mean deviation from it printed and stored in the result; "
+                            "ROBOT=CSV for another robot")
+        add_picture_arguments(p)
 
     def run(self, args: argparse.Namespace) -> int:
         sim = load(args.scenario, seed=args.seed, overrides=scenario_overrides(args))
-        recorder = VideoRecorder(sim, args.video, fps=args.fps) if args.video else None
+        reference, ref_robot = _reference(args, sim)
+        recorder = video_recorder(sim, args) if args.video else None
         result = sim.run()
         if recorder is not None:
             recorder.close()
@@ -61,18 +109,34 @@ class Run(Command):
             print("ranking: " + " > ".join(result.ranking))
         if result.scores:
             print("scores: " + ", ".join(f"{k} {v:g}" for k, v in result.scores.items()))
+        if reference is not None:
+            deviation = reference.deviation(result.robots[ref_robot].trajectory)
+            store_deviation(result, ref_robot, reference, deviation)
+            print(f"reference {Path(reference.name).name}: {ref_robot} deviates at most {deviation.max:.4f} m, "
+                  f"{deviation.mean:.4f} m on average ({deviation.n} poses, by {deviation.mode})")
         if args.out:
             Path(args.out).parent.mkdir(parents=True, exist_ok=True)
             result.to_json(args.out)
             print(f"result: {args.out}")
         if args.plot:
-            Path(args.plot).parent.mkdir(parents=True, exist_ok=True)
-            plot_run(sim, result, args.plot)
+            save_run_plot(sim, result, args.plot, reference=reference, reference_robot=ref_robot)
             print(f"picture: {args.plot}")
         errors = [name for name, r in result.robots.items() if r.status == "error"]
         for name in errors:
             print(f"\ncontroller of {name} raised:\n{result.robots[name].error}", file=sys.stderr)
         return 1 if errors else 0
+
+
+def _reference(args: argparse.Namespace, sim: Simulation):
+    """``--reference [ROBOT=]CSV``: the curve and the robot it is compared with."""
+    if not args.reference:
+        return None, None
+    robot, sep, file = args.reference.partition("=")
+    if not sep:
+        robot, file = (sim.robots[0].name if sim.robots else ""), args.reference
+    if robot not in sim.robot_by_name:
+        raise ConfigError(f"no robot named {robot!r} (robots: {', '.join(sim.robot_by_name)})", key="--reference")
+    return load_reference(file), robot
 
 
 @COMMANDS.register("validate")

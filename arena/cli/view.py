@@ -10,19 +10,9 @@ from ..errors import ConfigError
 from ..sim import load
 from ..view import KEY_BINDINGS, PygameMissing, ViewApp, ViewUnavailable, render_screenshot
 from .registry import COMMANDS, Command
-from .run import scenario_overrides
+from .run import add_picture_arguments, picture_layers, scenario_overrides, size_argument, video_recorder
 
 __all__ = ["View"]
-
-
-def _size(text: str) -> tuple[int, int]:
-    try:
-        w, h = (int(v) for v in text.lower().split("x"))
-        if w < 16 or h < 16:
-            raise ValueError
-        return (w, h)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT in pixels (e.g. 800x800), got {text!r}") from None
 
 
 def _speed(text: str) -> float:
@@ -35,8 +25,8 @@ def _speed(text: str) -> float:
 @COMMANDS.register("view")
 class View(Command):
     help = "watch and steer a scenario in a window, or render it off-screen"
-    description = ("Open a live pygame view of a scenario, or with --screenshot render one frame "
-                   "off-screen (no display needed).")
+    description = ("Open a live pygame view of a scenario; with --screenshot render one frame, with --video "
+                   "record the run, off-screen (no display needed).")
     epilog = "keys:\n" + "\n".join(f"  {k:<14} {what}" for k, what in KEY_BINDINGS)
 
     def arguments(self, p: argparse.ArgumentParser) -> None:
@@ -47,26 +37,34 @@ class View(Command):
         p.add_argument("--follow", metavar="ROBOT", help="select and follow this robot")
         p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a key of the scenario")
         p.add_argument("--max-time", type=float, default=None, help="simulated seconds [s]")
-        p.add_argument("--size", type=_size, default=None, help="window or picture size WxH [px]")
+        p.add_argument("--size", type=size_argument, default=None, help="window, picture or video size WxH [px]")
         p.add_argument("--screenshot", metavar="PNG", help="render off-screen to this PNG and exit")
         p.add_argument("--at", type=float, default=0.0,
                        help="with --screenshot: simulated time of the picture [s]")
         p.add_argument("--close-at-end", action="store_true", help="close the window when the run ends")
+        add_picture_arguments(p, window=True)
 
     def run(self, args: argparse.Namespace) -> int:
         sim = load(args.scenario, seed=args.seed, overrides=scenario_overrides(args))
         if args.follow is not None and args.follow not in sim.robot_by_name:
             raise ConfigError(f"no robot named {args.follow!r} (robots: {', '.join(sim.robot_by_name)})",
                               key="--follow")
+        layers = picture_layers(args)
         try:
             if args.screenshot:
                 if args.at < 0:
                     raise ConfigError(f"expected --at >= 0, found {args.at}", key="--at")
-                path = render_screenshot(sim, args.screenshot, at=args.at, size=args.size)
+                path = render_screenshot(sim, args.screenshot, at=args.at, size=args.size, layers=layers)
                 print(f"screenshot: {path} (t={sim.t:.2f} s)")
                 return 0
+            if args.video:   # off-screen, the whole run: as `arena run --video`, with --follow
+                recorder = video_recorder(sim, args, follow=args.follow)
+                sim.run()
+                recorder.close()
+                print(f"video: {args.video} ({recorder.frames} frames, t={sim.t:.2f} s)")
+                return 1 if any(r.status == "error" for r in sim.robots) else 0
             app = ViewApp(sim, size=args.size or (960, 720), speed=args.speed, follow=args.follow,
-                          close_at_end=args.close_at_end)
+                          close_at_end=args.close_at_end, layers=layers)
             app.open()
         except PygameMissing as exc:
             print(f"arena view: {exc}", file=sys.stderr)

@@ -108,21 +108,29 @@ class Canvas:
     def fan(self, origin: tuple[float, float], ends: np.ndarray, *, color: str, width: int = 1) -> None:
         """Segments from one origin to each of ``ends`` ``(N, 2)`` (lidar rays)."""
 
-    def polyline(self, points: np.ndarray, *, color: str, width: int = 1, closed: bool = False) -> None:
-        """A connected line through ``points`` ``(N, 2)``."""
+    def polyline(self, points: np.ndarray, *, color: str, width: int = 1, closed: bool = False,
+                 dashed: bool = False) -> None:
+        """A connected line through ``points`` ``(N, 2)``; ``dashed`` for plans (not tracks)."""
 
     def points(self, pts: np.ndarray, *, color: str, size: int = 2) -> None:
         """Square dots of ``size`` pixels at ``pts`` ``(N, 2)``."""
 
     def marker(self, x: float, y: float, kind: str, *, color: str, size: int = 6) -> None:
-        """A screen-sized marker: ``"x"``, ``"+"``, ``"o"`` or ``"v"``."""
+        """A screen-sized marker of ``size`` pixels, one of
+        :data:`~arena.draw.style.MARKER_KINDS` (``"x"``, ``"+"``, ``"o"``, ``"v"``, ``"^"``,
+        ``"s"``, ``"d"``, ``"*"``, ``"."``), filled shapes edged in dark grey."""
 
-    def text(self, x: float, y: float, text: str, *, color: str = "text", size: int = 14) -> None:
-        """Text centred at a world point."""
+    def text(self, x: float, y: float, text: str, *, color: str = "text", size: int = 14,
+             anchor: str = "center") -> None:
+        """Text of ``size`` pixels at a world point: centred on it (``"center"``), or centred
+        above it (``"above"``: its bottom edge a few pixels over the point) or below it."""
 
     def grid(self, cells: np.ndarray, origin: tuple[float, float], resolution: float, *,
              color: str) -> None:
         """Occupancy cells ``cells[iy, ix]`` (row 0 at the bottom) filled with ``color``."""
+
+    def flush(self) -> None:
+        """Finish what is pending (a back end may gather translucent lines into one layer)."""
 
 
 class Call(NamedTuple):

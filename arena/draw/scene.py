@@ -11,10 +11,11 @@ occupancy grids -- with geometry in world metres and *semantic* colours (``"obst
 What is drawn, and from where:
 
 - map: the world rectangle in ``free``, bitmap cells and static obstacles in ``obstacle``;
-- zones, movable objects, goals (a circle of the goal tolerance), trails (from the run's
-  trajectories);
-- sensors by their *reading type* (:mod:`arena.sensors.readings`), so new sensors show up
-  without changes here: ``Scan`` as rays and hit points from the sensor's mount pose,
+- zones, movable objects, goals (a circle of the goal tolerance and a star in the robot's
+  colour), trails (from the run's trajectories, in the robot's colour, above the beams);
+- sensors of running robots (a finished robot draws none) by their *reading type* (:mod:`arena.sensors.readings`), so new sensors show up
+  without changes here: ``Scan`` as thin translucent rays in the robot's colour and hit
+  dots from the sensor's mount pose,
   ``Range`` as cones (params ``cone`` [rad], optional ``ring_radius``) out to the current
   range, ``Bump`` as switches at ``angles`` on the robot's perimeter, lit when pressed,
   ``GPSFix`` as a cross;
@@ -24,8 +25,10 @@ What is drawn, and from where:
   virtual wheels may offer ``physical_wheels()`` instead; a free DDD pod keeps both wheels);
   wheels side by side with one heading are joined (an axle or pod); a selection ring and
   the name;
-- controller events (``sim.events``): every event with ``x, y`` is a marker, every event
-  with ``points`` a polyline (the latest one per robot and type: planned paths, m-lines).
+- controller events (``sim.events``): every event with ``x, y`` is the marker of its kind
+  (:data:`~arena.draw.style.EVENT_STYLES`), every event with ``points`` a dashed line (the
+  latest one per robot and type): a planned path in the robot's colour with its waypoints,
+  an m-line in grey.
 
 >>> import arena
 >>> sim = arena.load_text('''
@@ -52,14 +55,19 @@ import numpy as np
 from ..geometry import body_to_world_array, polygon_rings
 from ..sensors.readings import Bump, GPSFix, Range, Scan
 from .canvas import Canvas
-from .style import EVENT_STYLES, TOP_MARKERS, robot_color, shade
+from .layers import Layers
+from .style import GOAL_MARK, LABEL_FONT_PX, WAYPOINT_MARK, beam_color, contrast_text, event_mark, robot_color, shade
 from .wheels import wheel_layout, wheel_pairs
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..robot import Robot
     from ..sim import Simulation
 
-__all__ = ["Layers", "Scene"]
+__all__ = ["Layers", "Scene", "draw_path"]
+
+
+#: a planned path with at most this many vertices shows them as waypoints
+MAX_WAYPOINTS = 60
 
 
 def _wedge(origin: tuple[float, float], heading: float, half: float, r: float, n: int = 10) -> np.ndarray:
@@ -67,29 +75,12 @@ def _wedge(origin: tuple[float, float], heading: float, half: float, r: float, n
     arc = np.column_stack((origin[0] + r * np.cos(a), origin[1] + r * np.sin(a)))
     return np.vstack(([origin], arc))
 
-@dataclass
-class Layers:
-    """Which parts of the picture to draw."""
-
-    map: bool = True
-    zones: bool = True
-    movables: bool = True
-    goals: bool = True
-    trails: bool = True
-    sensors: bool = True
-    events: bool = True
-    robots: bool = True
-    labels: bool = True
-    starts: bool = False       # a dot where each robot started (pictures of a finished run)
-    scan_style: str = "both"   # "rays", "points" or "both"
-    max_markers: int = 2000    # newest event markers kept on screen
-
 
 @dataclass
 class _EventCache:
     seen: int = 0
-    markers: list[tuple[float, float, str, str]] = field(default_factory=list)
-    lines: dict[tuple[str, str], np.ndarray] = field(default_factory=dict)
+    markers: list[tuple[float, float, str]] = field(default_factory=list)    # x, y, kind
+    lines: dict[tuple[str, str], np.ndarray] = field(default_factory=dict)   # (robot, kind) -> points
 
 
 class Scene:
@@ -134,15 +125,18 @@ class Scene:
 
     # dynamic ----------------------------------------------------------------------------------
     def draw_dynamic(self, canvas: Canvas) -> None:
-        """Zones, movables, goals, starts, trails, sensors, events and robots, in that order."""
+        """Zones, movables, goals, starts, sensors, trails, events and robots, in that order:
+        trails and markers stay above the beams, robots above everything. Finished robots
+        draw no sensors."""
         sim, layers = self.sim, self.layers
         if layers.zones:
             for zone in sim.world.zones:
                 for ring in polygon_rings(zone.geometry):
                     canvas.polygon(np.asarray(ring)[:-1], fill="zone", outline="zone_edge")
-                if layers.labels:
+                if layers.labels:   # under the zone: a goal marker often sits in its middle
                     c = zone.geometry.centroid
-                    canvas.text(c.x, c.y, zone.name, color="zone_edge", size=13)
+                    canvas.text(c.x, zone.geometry.bounds[1], zone.name, color="zone_edge", size=LABEL_FONT_PX,
+                                anchor="below")
         if layers.movables:
             for m in sim.world.movables:
                 for ring in polygon_rings(m.polygon()):
@@ -152,23 +146,25 @@ class Scene:
                 if robot.goal is not None:
                     color = robot_color(robot)
                     canvas.circle(tuple(robot.goal), sim.goal_tolerance, fill=None, outline=color, width=2)
-                    canvas.marker(robot.goal[0], robot.goal[1], "+", color=color, size=8)
+                    canvas.marker(robot.goal[0], robot.goal[1], GOAL_MARK.marker, color=color, size=GOAL_MARK.size)
         if layers.starts:
             for robot in sim.robots:
-                canvas.marker(robot.start.x, robot.start.y, "o", color=robot_color(robot), size=5)
+                canvas.marker(robot.start.x, robot.start.y, "o", color=robot_color(robot), size=6)
+        if layers.sensors:
+            for robot in sim.robots:
+                if robot.running:
+                    self._draw_sensors(canvas, robot)
         if layers.trails:
             for robot in sim.robots:
                 pts = self._trail(robot)
                 if len(pts) >= 2:
-                    canvas.polyline(pts, color=shade(robot_color(robot), 1.45), width=2)
-        if layers.sensors:
-            for robot in sim.robots:
-                self._draw_sensors(canvas, robot)
+                    canvas.polyline(pts, color=robot_color(robot), width=2)
         if layers.events:
             self._draw_events(canvas)
         if layers.robots:
             for robot in sim.robots:
                 self._draw_robot(canvas, robot)
+        canvas.flush()
 
     def _trail(self, robot: "Robot") -> np.ndarray:
         traj = self.sim.trajectories[robot.name]
@@ -201,10 +197,15 @@ class Scene:
         a = th + scan.angles[hit]
         r = ranges[hit]
         ends = np.column_stack((ox + r * np.cos(a), oy + r * np.sin(a)))
+        color = robot_color(sensor.robot)   # whose beams are whose: each robot's own colour
         if self.layers.scan_style in ("rays", "both"):
-            canvas.fan((ox, oy), ends, color="ray")
+            rays = ends
+            cap = self.layers.max_rays
+            if cap and len(ends) > cap:
+                rays = ends[np.linspace(0, len(ends) - 1, cap).round().astype(int)]
+            canvas.fan((ox, oy), rays, color=beam_color(color), width=1)
         if self.layers.scan_style in ("points", "both"):
-            canvas.points(ends, color="hit", size=3)
+            canvas.points(ends, color=shade(color, 0.8), size=3)
 
     def _draw_range(self, canvas: Canvas, sensor: Any, reading: Range) -> None:
         ox, oy, _ = sensor.mount_pose()
@@ -250,23 +251,24 @@ class Scene:
             self._events_of = id(self.sim)
         for ev in events[cache.seen:]:
             kind = str(ev.get("type", ""))
-            marker, color = EVENT_STYLES.get(kind, ("o", "event"))
             if "points" in ev:
                 pts = np.asarray(ev["points"], dtype=float).reshape(-1, 2)
                 cache.lines[(str(ev.get("robot")), kind)] = pts
-            elif "x" in ev and "y" in ev and marker:
-                cache.markers.append((float(ev["x"]), float(ev["y"]), marker, color))
+            elif "x" in ev and "y" in ev and event_mark(kind).marker:
+                cache.markers.append((float(ev["x"]), float(ev["y"]), kind))
         cache.seen = len(events)
         if len(cache.markers) > self.layers.max_markers:
             del cache.markers[: len(cache.markers) - self.layers.max_markers]
-        for (_, kind), pts in cache.lines.items():
+        colors = {r.name: robot_color(r) for r in self.sim.robots}
+        for (robot, kind), pts in cache.lines.items():
             if len(pts) >= 2:
-                canvas.polyline(pts, color=EVENT_STYLES.get(kind, ("", "path"))[1], width=2)
+                draw_path(canvas, pts, kind, colors.get(robot))
         # hit and leave points on top of the mode switches and collisions at the same spot
         for top in (False, True):
-            for x, y, marker, color in cache.markers:
-                if (color in TOP_MARKERS) == top:
-                    canvas.marker(x, y, marker, color=color, size=10 if top else 5)
+            for x, y, kind in cache.markers:
+                mark = event_mark(kind)
+                if mark.top == top:
+                    canvas.marker(x, y, mark.marker, color=mark.color, size=mark.size)
 
     # robots -------------------------------------------------------------------------------------
     def _draw_robot(self, canvas: Canvas, robot: "Robot") -> None:
@@ -281,12 +283,12 @@ class Scene:
         x, y, th = pose
         front = robot.outline.perimeter_point(0.0)[0]
         canvas.segments(np.array([[x, y, x + front * math.cos(th), y + front * math.sin(th)]]),
-                        color="heading", width=3)
+                        color="heading" if contrast_text(color) == "#000000" else "heading_light", width=3)
         for sensor in robot.sensors:
             if isinstance(sensor.reading, Bump):
                 self._draw_bump(canvas, robot, sensor.reading)   # on top of the body
         if self.layers.labels:
-            canvas.text(x, y + robot.radius * 1.9, robot.name, color="text", size=13)
+            canvas.text(x, y + robot.radius * 1.15, robot.name, color="text", size=LABEL_FONT_PX, anchor="above")
 
     def _draw_wheels(self, canvas: Canvas, robot: "Robot") -> None:
         wheels = wheel_layout(robot.drive)
@@ -306,3 +308,17 @@ class Scene:
                 ends = np.array([[-0.8 * half_w * c, -0.8 * half_w * s], [0.8 * half_w * c, 0.8 * half_w * s]])
                 canvas.polyline(body_to_world_array(pose, body_to_world_array((x, y, heading), ends)), color="wheel_edge")
 
+
+
+def draw_path(canvas: Canvas, points: np.ndarray, kind: str, owner_color: str | None) -> None:
+    """A line event: a planned path dashed in its robot's colour with its waypoints (when it
+    has few vertices), an m-line dashed thin grey; other kinds in their mark's colour."""
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    if kind in ("m_line", "mline"):
+        canvas.polyline(pts, color=event_mark(kind).color, width=1, dashed=True)
+        return
+    color = owner_color if owner_color and kind == "path" else event_mark(kind).color
+    canvas.polyline(pts, color=color, width=2, dashed=True)
+    if len(pts) <= MAX_WAYPOINTS:
+        for x, y in pts[1:]:
+            canvas.marker(float(x), float(y), WAYPOINT_MARK.marker, color=color, size=WAYPOINT_MARK.size)

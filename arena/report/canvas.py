@@ -17,23 +17,27 @@ matplotlib is an optional import here (extra-heavy): it is loaded when a canvas 
 ... ''')
 >>> Scene(sim).draw(MatplotlibCanvas(ax))
 >>> len(ax.patches) > 2, [float(v) for v in ax.get_xlim()]
-(True, [-0.2, 4.2])
+(True, [-0.08, 4.08])
 """
 
 from __future__ import annotations
 
-from typing import Any
+from pathlib import Path
+from typing import Any, Sequence
 
 import numpy as np
 
 from ..draw import Canvas, resolve_color
 
-__all__ = ["MatplotlibCanvas", "figure", "PIXEL"]
+__all__ = ["MatplotlibCanvas", "figure", "frame", "PIXEL", "MPL_MARKERS", "marker_style", "mpl_color", "save_figure"]
 
 #: one pixel of the draw protocol's widths and sizes, in matplotlib points
 PIXEL = 0.75
 
-_MARKERS = {"x": "x", "+": "+", "o": "o", "v": "v"}
+#: the draw protocol's marker kinds as matplotlib markers
+MPL_MARKERS = {"x": "x", "+": "P", "o": "o", "v": "v", "^": "^", "s": "s", "d": "D", "*": "*", ".": "."}
+#: filled markers get a dark edge (strokes do not)
+_STROKES = frozenset({"x"})
 
 
 def _pyplot():
@@ -52,11 +56,25 @@ def figure(world_size: tuple[float, float], inches: float = 8.0):
     return fig, ax
 
 
+def save_figure(fig: Any, path: Path, formats: Sequence[str] | None = ("png", "svg"), dpi: int = 150) -> list[Path]:
+    """Write ``fig`` as ``path`` (``formats=None``: in its own suffix's format) or as
+    ``path`` with each of ``formats`` (PNG for pages and slides, SVG or PDF for papers),
+    cropped to what is drawn (legends outside the axes included). Returns the files."""
+    path = Path(path)
+    targets = [path] if not formats else [path.with_suffix("." + f.lstrip(".")) for f in formats]
+    for target in targets:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(target, dpi=dpi, bbox_inches="tight", pad_inches=0.08,
+                    metadata={"Date": None} if target.suffix == ".svg" else None)
+    return targets
+
+
 def frame(ax: Any, world_size: tuple[float, float]) -> None:
     """Metres on both axes, equal aspect, the world rectangle and a small margin in view."""
     w, h = world_size
-    ax.set_xlim(-0.2, w + 0.2)
-    ax.set_ylim(-0.2, h + 0.2)
+    pad = 0.02 * max(w, h)
+    ax.set_xlim(-pad, w + pad)
+    ax.set_ylim(-pad, h + pad)
     ax.set_aspect("equal")
 
 
@@ -64,6 +82,23 @@ def _rgba(color: str | None) -> Any:
     if color is None:
         return "none"
     return tuple(c / 255.0 for c in resolve_color(color))
+
+
+def mpl_color(color: str) -> tuple[float, float, float, float]:
+    """A palette name or hex colour as a matplotlib RGBA tuple."""
+    return _rgba(color)
+
+
+def marker_style(kind: str, color: str, size: int) -> dict[str, Any]:
+    """matplotlib ``plot`` keywords of a draw-protocol marker (the same glyph as the view):
+    ``marker``, ``color``, ``ms`` [pt], edge colour and width."""
+    mk = MPL_MARKERS.get(kind, "o")
+    style = {"marker": mk, "color": _rgba(color), "ms": size * PIXEL * 1.1, "ls": ""}
+    if kind in _STROKES:
+        style["mew"] = 1.8
+    else:
+        style.update(mec=_rgba("robot_edge"), mew=0.6)
+    return style
 
 
 class MatplotlibCanvas(Canvas):
@@ -102,23 +137,25 @@ class MatplotlibCanvas(Canvas):
         segs = np.stack([np.broadcast_to(np.asarray(origin, dtype=float), ends.shape), ends], axis=1)
         self.segments(segs, color=color, width=width)
 
-    def polyline(self, points, *, color, width=1, closed=False):
+    def polyline(self, points, *, color, width=1, closed=False, dashed=False):
         pts = np.asarray(points, dtype=float).reshape(-1, 2)
         if closed and len(pts):
             pts = np.vstack((pts, pts[:1]))
-        self.ax.plot(pts[:, 0], pts[:, 1], "-", color=_rgba(color), lw=width * PIXEL, zorder=self._next())
+        self.ax.plot(pts[:, 0], pts[:, 1], "--" if dashed else "-", color=_rgba(color), lw=width * PIXEL,
+                     zorder=self._next())
 
     def points(self, pts, *, color, size=2):
         pts = np.asarray(pts, dtype=float).reshape(-1, 2)
         self.ax.plot(pts[:, 0], pts[:, 1], "s", color=_rgba(color), ms=size * PIXEL, mew=0, zorder=self._next())
 
     def marker(self, x, y, kind, *, color, size=6):
-        self.ax.plot([x], [y], _MARKERS.get(kind, "o"), color=_rgba(color), ms=size * PIXEL * 1.4,
-                     mew=1.6, zorder=self._next())
+        self.ax.plot([x], [y], zorder=self._next(), **marker_style(kind, color, size))
 
-    def text(self, x, y, text, *, color="text", size=14):
-        self.ax.text(x, y, text, ha="center", va="center", color=_rgba(color), fontsize=size * 0.5,
-                     zorder=self._next())
+    def text(self, x, y, text, *, color="text", size=14, anchor="center"):
+        offset = {"above": (0, 2), "below": (0, -2)}.get(anchor, (0, 0))
+        va = {"above": "bottom", "below": "top"}.get(anchor, "center")
+        self.ax.annotate(text, (x, y), xytext=offset, textcoords="offset points", ha="center", va=va,
+                         color=_rgba(color), fontsize=size * 0.6, zorder=self._next())
 
     def grid(self, cells, origin, resolution, *, color):
         ny, nx = cells.shape

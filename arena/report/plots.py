@@ -23,45 +23,15 @@ from ..sim import Simulation
 from .canvas import MatplotlibCanvas, _pyplot, figure, frame
 from .statistics import mean_ci, wilson_interval
 
-__all__ = ["plot_run", "plot_trajectories", "plot_success", "plot_metric_vs_param", "numeric_params",
+__all__ = ["plot_trajectories", "plot_success", "plot_metric_vs_param", "numeric_params",
            "scenario_paths", "load_manifest"]
 
-#: what a picture of a run shows (the live view adds sensors and the HUD)
-RUN_LAYERS = Layers(sensors=False, starts=True)
 #: what a batch picture shows under the stored trajectories: the world, its zones and objects
 WORLD_LAYERS = Layers(goals=False, trails=False, sensors=False, events=False, robots=False, starts=False)
 
 
 def _rgb(color: str) -> tuple[float, ...]:
     return tuple(c / 255.0 for c in resolve_color(color))
-
-
-def plot_run(sim: Simulation, result: RunResult, path: str | Path, title: str | None = None) -> Path:
-    """Write a PNG of a finished run: the world, every robot's trail, start, goal and final
-    pose, and the controllers' events (hit and leave points, mode switches, ...)."""
-    plt = _pyplot()
-    from matplotlib.lines import Line2D
-    fig, ax = figure(sim.world.size)
-    Scene(sim, RUN_LAYERS).draw(MatplotlibCanvas(ax))
-    frame(ax, sim.world.size)
-    handles = [Line2D([], [], color=_rgb(robot_color(r)), lw=2, label=f"{r.name} ({result.robots[r.name].status})")
-               for r in sim.robots]
-    kinds = list(dict.fromkeys(e["type"] for e in result.events if "x" in e and "y" in e))
-    for kind in kinds:
-        marker, color = EVENT_STYLES.get(kind, ("o", "event"))
-        if marker:
-            handles.append(Line2D([], [], ls="", marker=marker, color=_rgb(color), mew=1.6,
-                                  label=kind.replace("_", " ")))
-    ax.set_title(title or f"{result.scenario}  (seed {result.seed}, t = {result.sim_time:.1f} s)")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    if handles:
-        ax.legend(handles=handles, loc="upper right", fontsize=7, framealpha=0.8)
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
 
 
 def load_manifest(out_dir: Path) -> dict:

@@ -10,9 +10,9 @@ display at all (SDL's dummy video driver).
 
 from __future__ import annotations
 
-from .app import KEY_BINDINGS, WARPS, ViewApp
+from .app import KEY_BINDINGS, LAYER_KEYS, WARPS, ViewApp
 from .canvas import PygameCanvas, PygameMissing, ViewUnavailable, display_problem
 from .renderer import Renderer, frame_size, render_screenshot
 
-__all__ = ["Renderer", "PygameCanvas", "ViewApp", "render_screenshot", "frame_size", "KEY_BINDINGS",
+__all__ = ["Renderer", "PygameCanvas", "ViewApp", "render_screenshot", "frame_size", "KEY_BINDINGS", "LAYER_KEYS",
            "WARPS", "ViewUnavailable", "PygameMissing", "display_problem"]

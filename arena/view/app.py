@@ -19,13 +19,13 @@ from pathlib import Path
 from typing import Any
 
 from ..controller import Twist
-from ..draw import hud_lines
+from ..draw import Layers, hud_lines
 from ..errors import ConfigError
 from ..sim import Simulation
 from .canvas import ViewUnavailable, display_problem, pygame_module
 from .renderer import Renderer
 
-__all__ = ["ViewApp", "KEY_BINDINGS", "WARPS"]
+__all__ = ["ViewApp", "KEY_BINDINGS", "LAYER_KEYS", "WARPS"]
 
 # Shown by `h` and in the README.
 KEY_BINDINGS: tuple[tuple[str, str], ...] = (
@@ -36,12 +36,18 @@ KEY_BINDINGS: tuple[tuple[str, str], ...] = (
     ("drag", "pan"),
     ("f", "follow the selected robot"),
     ("Tab", "select the next robot (Shift: previous)"),
-    ("arrows / WASD", "teleoperate the selected robot while held"),
+    ("arrows / WASD", "drive the selected robot while held"),
     ("r", "reset (same seed)"),
-    ("s", "save a screenshot (S drives backwards while teleoperating)"),
-    ("h", "this help"),
+    ("s", "screenshot (with a drive key held: back)"),
+    ("h", "this help and the key"),
+    ("t b e z", "trails, beams, events, zones on/off"),
+    ("g k l i m", "grid, scale bar, labels, HUD, map on/off"),
     ("Esc", "quit"),
 )
+
+#: key -> the layer it switches on and off (:class:`arena.draw.Layers`)
+LAYER_KEYS: dict[str, str] = {"t": "trails", "b": "sensors", "e": "events", "z": "zones", "g": "grid",
+                              "k": "scale", "l": "labels", "i": "hud", "m": "map"}
 
 WARPS: tuple[float, ...] = (0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0, 128.0, math.inf)
 TELEOP_TURN_RATE = 1.5     # [rad/s] yaw rate while an arrow key is held
@@ -60,11 +66,12 @@ class ViewApp:
         follow: name of a robot to select and follow.
         screenshot_dir: where ``s`` saves PNGs.
         close_at_end: leave the loop when the run has finished.
+        layers: what to draw (:class:`arena.draw.Layers`; keys :data:`LAYER_KEYS` toggle them).
     """
 
     def __init__(self, sim: Simulation, *, size: tuple[int, int] = (960, 720), speed: float = 1.0,
                  follow: str | None = None, screenshot_dir: str | Path = ".", close_at_end: bool = False,
-                 max_step_wall: float = 0.05) -> None:
+                 max_step_wall: float = 0.05, layers: Layers | None = None) -> None:
         self.pg = pygame_module()
         if not speed > 0:
             raise ConfigError(f"expected a time warp > 0, found {speed}", key="--speed")
@@ -72,7 +79,8 @@ class ViewApp:
             raise ConfigError(f"no robot named {follow!r} (robots: {', '.join(sim.robot_by_name)})",
                               key="--follow")
         self.sim = sim
-        self.renderer = Renderer(sim, size, selected=follow or (sim.robots[0].name if sim.robots else None))
+        self.renderer = Renderer(sim, size, layers=layers,
+                                 selected=follow or (sim.robots[0].name if sim.robots else None))
         self.warp = float(speed)
         self.paused = False
         self.following = follow is not None
@@ -183,6 +191,10 @@ class ViewApp:
             self.show_help = not self.show_help
         elif key == pg.K_r:
             self.reset()
+        elif name in LAYER_KEYS:
+            layer = LAYER_KEYS[name]
+            state = self.renderer.layers.toggle(layer)
+            self._say(f"{layer} {'on' if state else 'off'}")
         elif name in self._TELEOP_KEYS or (name == "s" and self.held):
             self.held.add(name)   # S reverses only while another teleop key is held
             self._update_teleop()
@@ -294,7 +306,7 @@ class ViewApp:
         overlay = None
         if self.show_help:
             overlay = [("key", "action")] + list(KEY_BINDINGS)
-        self.renderer.render(surface, hud=self._hud(), overlay=overlay)
+        self.renderer.render(surface, hud=self._hud(), overlay=overlay, key=self.show_help)
 
     def real_time_factor(self) -> float | None:
         if len(self._history) < 2:

@@ -10,14 +10,15 @@ from __future__ import annotations
 import math
 import os
 import sys
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from ..draw import Camera, Canvas, resolve_color
+from ..draw import FONT_FAMILIES, Camera, Canvas, resolve_color
 from ..errors import ArenaError
 
-__all__ = ["PygameCanvas", "ViewUnavailable", "PygameMissing", "display_problem", "pygame_module"]
+__all__ = ["PygameCanvas", "ViewUnavailable", "PygameMissing", "display_problem", "pygame_module", "font", "font_path"]
 
 _INSTALL_HINT = "pygame is not installed: pip install -e '.[view]'"
 
@@ -57,14 +58,59 @@ def display_problem() -> str | None:
     return None
 
 
+_FONT_PATH: list[str | None] = []   # found once: the system's sans font, or pygame's own
+
+
+def font_path() -> str | None:
+    """The file of the pictures' sans font (:data:`~arena.draw.FONT_FAMILIES`) on this system,
+    else None: pygame's bundled default font."""
+    if not _FONT_PATH:
+        pg = pygame_module()
+        found = None
+        for family in FONT_FAMILIES:
+            try:
+                found = pg.font.match_font(family.replace(" ", "").lower())
+            except Exception:   # no fontconfig / registry to ask: use the bundled font
+                found = None
+            if found:
+                # the family's regular face, not a condensed or light one the match may return
+                regular = Path(found).with_name(family.replace(" ", "") + Path(found).suffix)
+                found = str(regular) if regular.is_file() else found
+                break
+        _FONT_PATH.append(found)
+    return _FONT_PATH[0]
+
+
+def font(size: int, cache: dict | None = None) -> Any:
+    """A ``pygame.font.Font`` of ``size`` pixels in the pictures' sans font (kept in ``cache``;
+    a font lives as long as pygame's font module, so the cache belongs to a renderer)."""
+    fonts = cache.setdefault("fonts", {}) if cache is not None else {}
+    found = fonts.get(size)
+    if found is None:
+        pg = pygame_module()
+        path = font_path()
+        # pygame's bundled font draws smaller than its nominal size: make up for it
+        found = fonts[size] = pg.font.Font(path, size if path else round(size * 1.3))
+    return found
+
+_KEY = (255, 0, 254)       # colour key of the translucent-lines layer (no picture colour)
+_DASH, _GAP = 9.0, 6.0     # dashed lines [px]
+
+
 class PygameCanvas(Canvas):
-    """Implements the :class:`arena.draw.Canvas` protocol on a pygame Surface."""
+    """Implements the :class:`arena.draw.Canvas` protocol on a pygame Surface.
+
+    Translucent lines (lidar beams, grid lines) go to one layer that is blended onto the
+    surface in one blit when the next primitive comes (or at :meth:`flush`): a robot's beams
+    overlap without darkening each other, and thousands of rays cost one blend.
+    """
 
     def __init__(self, surface: Any, camera: Camera, cache: dict | None = None) -> None:
         self.pg = pygame_module()
         self.surface = surface
         self.camera = camera
         self.cache = cache if cache is not None else {}
+        self._pending: tuple[int, Any] | None = None   # (alpha, dirty rect) of the lines layer
 
     def _rgba(self, color: str) -> tuple[int, int, int, int]:
         return resolve_color(color)
@@ -72,7 +118,65 @@ class PygameCanvas(Canvas):
     def _screen(self, points: Any) -> list:
         return self.camera.to_screen_array(points).tolist()
 
+    # the translucent-lines layer ------------------------------------------------------------
+    def _layer(self, alpha: int) -> Any:
+        if self._pending is not None and self._pending[0] != alpha:
+            self.flush()
+        layer = self.cache.get("lines_layer")
+        if layer is None or layer.get_size() != self.surface.get_size():
+            layer = self.pg.Surface(self.surface.get_size(), 0, 32)
+            layer.fill(_KEY)
+            layer.set_colorkey(_KEY)
+            self.cache["lines_layer"] = layer
+        if self._pending is None:
+            self._pending = (alpha, None)
+        return layer
+
+    def _dirty(self, rect: Any) -> None:
+        alpha, dirty = self._pending  # type: ignore[misc]
+        if dirty is None:
+            dirty = rect.copy()
+        else:
+            dirty.union_ip(rect)
+        self._pending = (alpha, dirty)
+
+    def flush(self) -> None:
+        if self._pending is None:
+            return
+        alpha, dirty = self._pending
+        self._pending = None
+        if dirty is None:
+            return
+        layer = self.cache["lines_layer"]
+        dirty = dirty.clip(layer.get_rect())
+        layer.set_alpha(alpha)
+        self.surface.blit(layer, dirty.topleft, dirty)
+        layer.fill(_KEY, dirty)
+
+    def _lines(self, pairs: Any, rgba: tuple[int, int, int, int], width: int) -> None:
+        """Segments ``[(p, q), ...]`` in screen pixels, opaque or through the layer."""
+        line = self.pg.draw.line
+        if rgba[3] == 255:
+            self.flush()
+            surface = self.surface
+            for p, q in pairs:
+                line(surface, rgba, p, q, width)
+            return
+        layer = self._layer(rgba[3])
+        rgb = rgba[:3]
+        rect = None
+        for p, q in pairs:
+            r = line(layer, rgb, p, q, width)
+            if rect is None:
+                rect = r
+            else:
+                rect.union_ip(r)
+        if rect is not None:
+            self._dirty(rect)
+
+    # primitives -------------------------------------------------------------------------------
     def polygon(self, points, *, fill, outline=None, width=1):
+        self.flush()
         pts = self._screen(points)
         if len(pts) < 3:
             return
@@ -87,6 +191,7 @@ class PygameCanvas(Canvas):
             self.pg.draw.polygon(self.surface, self._rgba(outline), pts, width)
 
     def circle(self, center, radius, *, fill, outline=None, width=1):
+        self.flush()
         sx, sy = self.camera.to_screen(*center)
         r = max(1.0, radius * self.camera.scale)
         if fill is not None:
@@ -103,30 +208,35 @@ class PygameCanvas(Canvas):
         segs = np.asarray(segs, dtype=float).reshape(-1, 4)
         a = self.camera.to_screen_array(segs[:, :2]).tolist()
         b = self.camera.to_screen_array(segs[:, 2:]).tolist()
-        rgba = self._rgba(color)
-        for p, q in zip(a, b):
-            self.pg.draw.line(self.surface, rgba, p, q, width)
+        self._lines(zip(a, b), self._rgba(color), width)
 
     def fan(self, origin, ends, *, color, width=1):
         # One draw.line per ray is faster than a single zig-zag draw.lines (which draws every
         # ray twice): pixels, not calls, dominate.
         o = self.camera.to_screen(*origin)
-        rgba = self._rgba(color)
-        line, surface = self.pg.draw.line, self.surface
-        for end in self.camera.to_screen_array(ends).tolist():
-            line(surface, rgba, o, end, width)
+        self._lines(((o, end) for end in self.camera.to_screen_array(ends).tolist()), self._rgba(color), width)
 
-    def polyline(self, points, *, color, width=1, closed=False):
+    def polyline(self, points, *, color, width=1, closed=False, dashed=False):
+        self.flush()
         pts = np.rint(self.camera.to_screen_array(points))
+        if closed and len(pts):
+            pts = np.vstack((pts, pts[:1]))
         if len(pts) > 2:   # drop points that land on the same pixel as their predecessor
             keep = np.ones(len(pts), dtype=bool)
             keep[1:] = np.any(pts[1:] != pts[:-1], axis=1)
             keep[-1] = True
             pts = pts[keep]
-        if len(pts) >= 2:
-            self.pg.draw.lines(self.surface, self._rgba(color), closed, pts.tolist(), width)
+        if len(pts) < 2:
+            return
+        rgba = self._rgba(color)
+        if dashed:
+            for p, q in _dashes(pts):
+                self.pg.draw.line(self.surface, rgba, p, q, width)
+        else:
+            self.pg.draw.lines(self.surface, rgba, False, pts.tolist(), width)
 
     def points(self, pts, *, color, size=2):
+        self.flush()
         xy = np.rint(self.camera.to_screen_array(pts)).astype(np.int64)
         w, h = self.surface.get_size()
         off = np.arange(size) - size // 2
@@ -145,42 +255,57 @@ class PygameCanvas(Canvas):
         del pixels   # unlock the surface
 
     def marker(self, x, y, kind, *, color, size=6):
+        self.flush()
         sx, sy = self.camera.to_screen(x, y)
-        rgba = self._rgba(color)
-        d = size / 2
-        line = self.pg.draw.line
-        if kind == "x":
-            line(self.surface, rgba, (sx - d, sy - d), (sx + d, sy + d), 2)
-            line(self.surface, rgba, (sx - d, sy + d), (sx + d, sy - d), 2)
-        elif kind == "+":
-            line(self.surface, rgba, (sx - d, sy), (sx + d, sy), 2)
-            line(self.surface, rgba, (sx, sy - d), (sx, sy + d), 2)
-        elif kind == "v":
-            self.pg.draw.polygon(self.surface, rgba, [(sx - d, sy - d), (sx + d, sy - d), (sx, sy + d)])
-        else:
-            self.pg.draw.circle(self.surface, rgba, (sx, sy), max(1.0, d))
+        self.marker_px(sx, sy, kind, color=color, size=size)
 
-    def text(self, x, y, text, *, color="text", size=14):
+    def marker_px(self, sx: float, sy: float, kind: str, *, color: str, size: int = 6) -> None:
+        """A marker at screen pixel ``(sx, sy)`` (also the key's glyphs)."""
+        rgba = self._rgba(color)
+        draw, surface = self.pg.draw, self.surface
+        d = size / 2
+        stroke = 3 if size >= 10 else 2
+        if kind == "x":
+            draw.line(surface, rgba, (sx - d, sy - d), (sx + d, sy + d), stroke)
+            draw.line(surface, rgba, (sx - d, sy + d), (sx + d, sy - d), stroke)
+            return
+        if kind == "+":
+            draw.line(surface, rgba, (sx - d, sy), (sx + d, sy), stroke)
+            draw.line(surface, rgba, (sx, sy - d), (sx, sy + d), stroke)
+            return
+        if kind == ".":
+            draw.circle(surface, rgba, (sx, sy), max(1.0, d * 0.6))
+            return
+        edge = resolve_color("robot_edge")
+        if kind in ("o", ""):
+            draw.circle(surface, rgba, (sx, sy), max(1.0, d))
+            draw.circle(surface, edge, (sx, sy), max(1.0, d), 1)
+            return
+        pts = _MARKER_SHAPES.get(kind, _MARKER_SHAPES["s"]) * d + (sx, sy)
+        draw.polygon(surface, rgba, pts.tolist())
+        draw.polygon(surface, edge, pts.tolist(), 1)
+
+    def text(self, x, y, text, *, color="text", size=14, anchor="center"):
+        self.flush()
         img = self.text_surface(text, color, size)
         sx, sy = self.camera.to_screen(x, y)
-        self.surface.blit(img, (round(sx - img.get_width() / 2), round(sy - img.get_height() / 2)))
+        top = {"above": sy - img.get_height() - 2, "below": sy + 2}.get(anchor, sy - img.get_height() / 2)
+        self.surface.blit(img, (round(sx - img.get_width() / 2), round(top)))
 
     def text_surface(self, text: str, color: str, size: int):
+        """The rendered text (anti-aliased, the pictures' font at ``size`` px), cached."""
         texts = self.cache.setdefault("texts", {})
         key = (text, color, size)
         img = texts.get(key)
         if img is None:
-            fonts = self.cache.setdefault("fonts", {})
-            font = fonts.get(size)
-            if font is None:
-                font = fonts[size] = self.pg.font.Font(None, size + 4)
-            img = font.render(text, True, self._rgba(color)[:3])
+            img = font(size, self.cache).render(text, True, self._rgba(color)[:3])
             if len(texts) >= 512:   # labels repeat; the HUD's clock changes every frame
                 texts.clear()
             texts[key] = img
         return img
 
     def grid(self, cells, origin, resolution, *, color):
+        self.flush()
         pg, cam = self.pg, self.camera
         ny, nx = cells.shape
         base_key = ("grid", id(cells), color)
@@ -214,3 +339,39 @@ class PygameCanvas(Canvas):
             scaled = pg.transform.scale(sub, (max(1, right - left), max(1, bottom - top)))
             self.cache[scaled_key] = scaled
         self.surface.blit(scaled, (left, top))
+
+
+def _star(points: int = 5, inner: float = 0.45) -> np.ndarray:
+    a = np.pi / 2 + np.arange(2 * points) * np.pi / points
+    r = np.where(np.arange(2 * points) % 2 == 0, 1.0, inner)
+    return np.column_stack((r * np.cos(a), -r * np.sin(a)))
+
+
+#: filled marker outlines, unit half-size, screen y down
+_MARKER_SHAPES = {
+    "v": np.array([[-1.0, -0.8], [1.0, -0.8], [0.0, 1.0]]),
+    "^": np.array([[-1.0, 0.8], [1.0, 0.8], [0.0, -1.0]]),
+    "s": np.array([[-0.85, -0.85], [0.85, -0.85], [0.85, 0.85], [-0.85, 0.85]]),
+    "d": np.array([[0.0, -1.0], [0.8, 0.0], [0.0, 1.0], [-0.8, 0.0]]),
+    "*": _star(),
+}
+
+
+def _dashes(pts: np.ndarray) -> list[tuple[list[float], list[float]]]:
+    """Dashes along a screen polyline: (start, end) pairs, vertices kept (corners stay sharp)."""
+    seg = np.diff(pts, axis=0)
+    length = np.hypot(seg[:, 0], seg[:, 1])
+    s = np.concatenate(([0.0], np.cumsum(length)))
+    total = float(s[-1])
+    if total <= 0:
+        return []
+    if total > 50_000:   # absurdly zoomed in: a solid line
+        return [(p, q) for p, q in zip(pts[:-1].tolist(), pts[1:].tolist())]
+    period = _DASH + _GAP
+    bounds = np.concatenate((np.arange(0.0, total, period), np.arange(_DASH, total, period)))
+    cuts = np.unique(np.concatenate((bounds, s, [total])))
+    mids = 0.5 * (cuts[:-1] + cuts[1:])
+    on = np.mod(mids, period) < _DASH
+    xs, ys = np.interp(cuts, s, pts[:, 0]), np.interp(cuts, s, pts[:, 1])
+    idx = np.flatnonzero(on)
+    return [([xs[i], ys[i]], [xs[i + 1], ys[i + 1]]) for i in idx.tolist()]
