@@ -102,5 +102,6 @@ seeds: [1, 2]
     proc = subprocess.run([sys.executable, "-m", "arena.cli", "report", str(out), "--no-plots", "--to", str(pub)],
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0 and "sweep-demo: 16 runs" in proc.stdout and "100 % [" in proc.stdout
-    assert sorted(p.name for p in pub.iterdir()) == ["report.md", "summary.csv"]
+    assert sorted(p.name for p in pub.iterdir()) == ["report.md", "summary.csv", "summary.tex", "summary_groups.csv",
+                                                     "summary_groups.tex"]
     assert table[0] in (pub / "report.md").read_text()

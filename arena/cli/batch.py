@@ -32,7 +32,8 @@ def _engine_arguments(p: argparse.ArgumentParser) -> None:
                    help="run a run whose worker process died up to N more times, now or on --resume "
                         f"(default {DEFAULT_RETRY_CRASHED}; 0: never)")
     p.add_argument("--force", action="store_true", help="discard the results already in DIR")
-    p.add_argument("--quiet", action="store_true", help="no progress output")
+    p.add_argument("--quiet", action="store_true",
+                   help="no progress or tables: print only where the report (or, with --no-report, the results) went")
     p.add_argument("--no-report", action="store_true", help="do not write the report at the end")
 
 
@@ -44,7 +45,9 @@ def _batch(exp: Experiment, out: str, args: argparse.Namespace, quiet_report: bo
     outcome = run_batch(exp, out, workers=args.workers, engine=args.engine, scheduler=args.scheduler,
                         resume=args.resume, force=args.force, quiet=args.quiet, retry_crashed=args.retry_crashed)
     if not args.no_report:
-        write_report(out, quiet=args.quiet or quiet_report)
+        write_report(out, quiet=args.quiet or quiet_report, announce=not quiet_report)
+    elif args.quiet and not quiet_report:
+        print(f"results: {Path(out) / 'results.jsonl'}")
     return outcome
 
 

@@ -58,7 +58,7 @@ PALETTE: dict[str, RGBA] = {
     "movable_edge": (140, 98, 52, 255),
     "zone": (86, 180, 233, 60),            # sky blue, translucent
     "zone_edge": (0, 114, 178, 255),
-    "goal": (0, 158, 115, 255),
+    "goal": (240, 228, 66, 255),           # Okabe-Ito yellow, dark-edged stars
     "ray": (230, 159, 0, 90),              # a beam of a sensor without a robot colour
     "hit": (213, 94, 0, 255),
     "cone": (230, 159, 0, 70),

@@ -1,11 +1,22 @@
-"""The report of a batch directory: the summary on the terminal, ``report.md``,
-``summary.csv`` and the pictures (``arena report DIR``; ``arena batch`` writes it at the end).
+"""The report of a batch directory (``arena report DIR``; ``arena batch`` writes it at the
+end): the summary on the terminal, ``report.md``, the tables for analysis and for papers, and
+the figures.
 
 Per scenario x controller (x swept values): the success rate with its 95 % Wilson interval,
 and the mean (95 % Student-t interval over seeds) and median path length, time to goal and
-collisions (:mod:`.statistics`); the plots ``trajectories.png`` (every controller's paths on
-each world), ``success.png`` and ``<metric>_vs_<param>.png`` for every numeric parameter with
-several values (:mod:`.plots`). A tournament batch gets its tables of wins, draws and losses.
+collisions (:mod:`.statistics`). Files:
+
+- ``report.md``: the tables and every figure, for reading;
+- ``summary.csv`` (and ``summary_groups.csv``): the same as numbers, one column per
+  quantity (``success_rate``, ``success_ci_low``, ..., ``path_length_mean``,
+  ``path_length_ci_low``, ``path_length_ci_high``, ``path_length_n``, ...), for analysis;
+- ``summary.tex`` (and ``summary_groups.tex``): booktabs tables for a LaTeX paper;
+- figures, each as PNG and SVG (:mod:`.plots`): ``trajectories``, ``success`` (dot and
+  whisker), ``success_map`` (scenario x controller), ``path_length`` and ``time_to_goal``
+  (box and strip per scenario x controller), and ``<metric>_vs_<param>`` for every swept or
+  scenario parameter with several values (numbers or names).
+
+A tournament batch gets its tables of wins, draws and losses.
 """
 
 from __future__ import annotations
@@ -17,19 +28,21 @@ from typing import Sequence
 
 from ..batch import FAILED_STATUSES, read_results
 from ..errors import ConfigError
-from .plots import load_manifest, numeric_params, plot_metric_vs_param, plot_success, plot_trajectories
+from .plots import (load_manifest, plot_distribution, plot_metric_vs_param, plot_success, plot_success_map,
+                    plot_trajectories, swept_params)
 from .statistics import summarize
-from .tables import fmt, markdown, print_summary, summary_table, tournament_tables
+from .tables import fmt, latex_table, markdown, print_summary, summary_records, summary_table, tournament_tables
 
 __all__ = ["write_report"]
 
 
 def write_report(out_dir: str | Path, *, plots: bool = True, quiet: bool = False,
-                 dest: str | Path | None = None) -> Path:
-    """Summarise a batch directory: print the table, write report.md, summary.csv and plots.
+                 dest: str | Path | None = None, announce: bool = True) -> Path:
+    """Summarise a batch directory: print the table, write report.md, the tables and figures.
 
     They go to ``dest`` (default: the batch directory itself), e.g. ``docs/bug_comparison``
-    to publish a report without the raw results.
+    to publish a report without the raw results. ``quiet`` prints only the line saying where
+    the report went (none with ``announce=False``).
     """
     out = Path(out_dir)
     rows = read_results(out)
@@ -48,7 +61,8 @@ def write_report(out_dir: str | Path, *, plots: bool = True, quiet: bool = False
     title = manifest.get("name") or out.name
     dest_dir = Path(dest) if dest is not None else out
     if manifest.get("mode") == "tournament":
-        return _write_tournament_report(out, rows, manifest, title, dest_dir, plots=plots, quiet=quiet)
+        return _write_tournament_report(out, rows, manifest, title, dest_dir, plots=plots, quiet=quiet,
+                                        announce=announce)
     summary = summarize(rows)
     header, table = summary_table(summary)
     group_summary = summarize(rows, by_group=True)
@@ -58,10 +72,14 @@ def write_report(out_dir: str | Path, *, plots: bool = True, quiet: bool = False
             print_summary(gheader, gtable, f"{title}: per group of scenarios")
         print_summary(header, table, f"{title}: {len(rows)} runs")
     dest_dir.mkdir(parents=True, exist_ok=True)
-    with open(dest_dir / "summary.csv", "w", newline="", encoding="utf-8") as fh:
-        writer = csv.writer(fh)
-        writer.writerow(header)
-        writer.writerows(table)
+    _write_csv(dest_dir / "summary.csv", *summary_records(summary))
+    _write_latex(dest_dir / "summary.tex", header, table, f"{title}: success rate [%] (95 % Wilson interval), "
+                 "path length [m] and time to goal [s] (mean ± 95 % Student-t half-width over the successful "
+                 "runs), collisions", "tab:" + _label(title))
+    if gtable:
+        _write_csv(dest_dir / "summary_groups.csv", *summary_records(group_summary, first="group"))
+        _write_latex(dest_dir / "summary_groups.tex", gheader, gtable, f"{title}: per group of scenarios",
+                     "tab:" + _label(title) + "-groups")
     md_path = dest_dir / "report.md"
     lines = [f"# {title}", ""]
     if manifest.get("description"):
@@ -73,30 +91,58 @@ def write_report(out_dir: str | Path, *, plots: bool = True, quiet: bool = False
     lines += _controllers_md(controllers)
     lines += ["Success = status `reached_goal` (95 % Wilson interval). Path length and time to goal: "
               "mean ± 95 % Student-t half-width over the successful runs; collisions over every completed run.", ""]
+    lines += ["The same as numbers: [`summary.csv`](summary.csv) (columns `success_rate`, `success_ci_low`, "
+              "`success_ci_high`, `<metric>_mean`, `<metric>_ci_low`, `<metric>_ci_high`, `<metric>_n`); for a "
+              "paper: [`summary.tex`](summary.tex) (booktabs)" + (", [`summary_groups.tex`](summary_groups.tex)"
+                                                              if gtable else "") + ".", ""]
     if gtable:
         lines += ["## Per group of scenarios", "", markdown(gheader, gtable), "", "## Per scenario", ""]
     lines += [markdown(header, table), ""]
     if plots:
-        pictures = []
-        traj = plot_trajectories(out, rows, dest_dir / "trajectories.png", manifest)
-        if traj:
-            pictures.append(("Trajectories", traj))
-        succ = plot_success(summary, dest_dir / "success.png")
-        if succ:
-            pictures.append(("Success rates", succ))
-        for param in numeric_params(rows):
-            for metric in ("path_length", "time_to_goal"):
-                safe = "".join(ch if ch.isalnum() or ch in "_-" else "_" for ch in param)
-                p = plot_metric_vs_param(rows, param, metric, dest_dir / f"{metric}_vs_{safe}.png")
-                if p:
-                    pictures.append((f"{metric.replace('_', ' ')} vs {param}", p))
-        for caption, p in pictures:
-            lines += [f"## {caption}", "", f"![{caption}]({p.name})", ""]
+        for caption, p in _batch_figures(out, rows, summary, manifest, dest_dir):
+            lines += [f"## {caption}", "", f"![{caption}]({p.name}) ([SVG]({p.with_suffix('.svg').name}))", ""]
     lines += _failures_md(rows)
     md_path.write_text("\n".join(lines))
-    if not quiet:
+    if announce:
         print(f"report: {md_path}")
     return md_path
+
+
+def _batch_figures(out: Path, rows: list[dict], summary: list[dict], manifest: dict,
+                   dest_dir: Path) -> list[tuple[str, Path]]:
+    """Every figure of a grid batch, as (caption, PNG path)."""
+    pictures = []
+    traj = plot_trajectories(out, rows, dest_dir / "trajectories.png", manifest)
+    if traj:
+        pictures.append(("Trajectories", traj))
+    for caption, p in (("Success rates", plot_success(summary, dest_dir / "success.png")),
+                       ("Success rate map", plot_success_map(summary, dest_dir / "success_map.png")),
+                       ("Path length", plot_distribution(rows, "path_length", dest_dir / "path_length.png")),
+                       ("Time to goal", plot_distribution(rows, "time_to_goal", dest_dir / "time_to_goal.png"))):
+        if p:
+            pictures.append((caption, p))
+    for param in swept_params(rows):
+        safe = "".join(ch if ch.isalnum() or ch in "_-" else "_" for ch in param).strip("_")
+        for metric in ("success", "path_length", "time_to_goal"):
+            p = plot_metric_vs_param(rows, param, metric, dest_dir / f"{metric}_vs_{safe}.png")
+            if p:
+                pictures.append((f"{metric.replace('_', ' ')} vs {param}", p))
+    return pictures
+
+
+def _write_csv(path: Path, header: Sequence[str], rows: Sequence[Sequence]) -> None:
+    with open(path, "w", newline="", encoding="utf-8") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(header)
+        writer.writerows(rows)
+
+
+def _write_latex(path: Path, header: Sequence[str], rows: Sequence[Sequence[str]], caption: str, label: str) -> None:
+    path.write_text(latex_table(header, rows, caption=caption, label=label) + "\n", encoding="utf-8")
+
+
+def _label(title: str) -> str:
+    return "".join(ch if ch.isalnum() else "-" for ch in title.lower()).strip("-") or "results"
 
 
 def _controllers_md(controllers: dict) -> list[str]:
@@ -115,7 +161,7 @@ def _failures_md(rows: Sequence[dict]) -> list[str]:
 
 
 def _write_tournament_report(out: Path, rows: list[dict], manifest: dict, title: str, dest_dir: Path, *,
-                             plots: bool, quiet: bool) -> Path:
+                             plots: bool, quiet: bool, announce: bool) -> Path:
     """report.md and summary.csv of a ``mode: tournament`` batch: a table per scenario, the matches."""
     tables = tournament_tables(rows)
     if not quiet:
@@ -129,6 +175,9 @@ def _write_tournament_report(out: Path, rows: list[dict], manifest: dict, title:
             if i == 0:
                 writer.writerow(("scenario",) + tuple(header))
             writer.writerows((label,) + tuple(r) for r in table)
+    (dest_dir / "summary.tex").write_text("\n\n".join(
+        latex_table(header, table, caption=f"{title}: tournament on {label}", label=f"tab:{_label(title)}-{i}",
+                    left=1) for i, (label, header, table, _) in enumerate(tables)) + "\n", encoding="utf-8")
     lines = [f"# {title}", ""]
     if manifest.get("description"):
         lines += [manifest["description"].strip(), ""]
@@ -159,7 +208,7 @@ def _write_tournament_report(out: Path, rows: list[dict], manifest: dict, title:
     lines += _failures_md(rows)
     md_path = dest_dir / "report.md"
     md_path.write_text("\n".join(lines))
-    if not quiet:
+    if announce:
         print(f"report: {md_path}")
     return md_path
 

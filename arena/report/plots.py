@@ -1,37 +1,47 @@
-"""Pictures of runs and of batches: a run's world and trajectories, every controller's paths
-on each world of a batch, success rates, and a metric against a swept parameter.
+"""Pictures of a batch: every controller's paths on each world, success rates, the
+distribution of path length and time to goal, a metric against any swept parameter, and a
+world x controller map of success.
 
-Worlds and robots are drawn by the draw protocol's :class:`~arena.draw.Scene` on a
-:class:`~arena.report.canvas.MatplotlibCanvas`: the same picture and event markers as the
-live view. matplotlib is imported when a picture is drawn (an optional extra).
+One visual language with the live view and the run plots: worlds are drawn by the draw
+protocol's :class:`~arena.draw.Scene` on a :class:`~arena.report.canvas.MatplotlibCanvas`,
+each controller has its colour from the colour-blind-safe palette
+(:func:`arena.draw.series_color`, in the order the controllers first appear), units are on
+every axis, legends sit outside the data. Each figure is written as PNG and SVG
+(:data:`FIGURE_FORMATS`); the functions return the PNG's path (None: nothing to draw).
+matplotlib is imported when a picture is drawn (an optional extra).
 """
 
 from __future__ import annotations
 
 import json
 import math
+import re
 from pathlib import Path
-from typing import Sequence
+from typing import Any, Sequence
 
 import numpy as np
 
 from ..config.scenario import load_scenario
-from ..draw import EVENT_STYLES, Layers, Scene, resolve_color, robot_color
+from ..draw import GOAL_MARK, START_MARK, Layers, Scene, contrast_text, series_color
 from ..errors import ConfigError
-from ..recording import RunResult
 from ..sim import Simulation
-from .canvas import MatplotlibCanvas, _pyplot, figure, frame
+from .canvas import MatplotlibCanvas, _pyplot, frame, marker_style, mpl_color, save_figure
 from .statistics import mean_ci, wilson_interval
 
-__all__ = ["plot_trajectories", "plot_success", "plot_metric_vs_param", "numeric_params",
-           "scenario_paths", "load_manifest"]
+__all__ = ["plot_trajectories", "plot_success", "plot_success_map", "plot_distribution", "plot_metric_vs_param",
+           "swept_params", "numeric_params", "scenario_paths", "load_manifest", "controller_colors",
+           "FIGURE_FORMATS", "METRIC_LABELS"]
 
 #: what a batch picture shows under the stored trajectories: the world, its zones and objects
-WORLD_LAYERS = Layers(goals=False, trails=False, sensors=False, events=False, robots=False, starts=False)
+WORLD_LAYERS = Layers(goals=False, trails=False, sensors=False, events=False, robots=False, starts=False,
+                      labels=False)
+#: every figure is written in these formats (PNG for pages, SVG for papers)
+FIGURE_FORMATS: tuple[str, ...] = ("png", "svg")
+#: axis labels with units of the metrics a batch reports
+METRIC_LABELS = {"path_length": "path length [m]", "time_to_goal": "time to goal [s]",
+                 "success": "success rate [%]", "collisions": "collisions"}
 
-
-def _rgb(color: str) -> tuple[float, ...]:
-    return tuple(c / 255.0 for c in resolve_color(color))
+_GOAL_KEY = re.compile(r"^robots\[(\d+)\]\.goal$")
 
 
 def load_manifest(out_dir: Path) -> dict:
@@ -51,6 +61,26 @@ def scenario_paths(out_dir: Path, manifest: dict) -> dict[str, Path]:
     return paths
 
 
+def controller_colors(rows: Sequence[dict]) -> dict[str, str]:
+    """Controller -> its colour, in the order the controllers first appear in ``rows``."""
+    names = list(dict.fromkeys(r["controller"] for r in rows))
+    return {name: series_color(i) for i, name in enumerate(names)}
+
+
+def _value_label(v: Any) -> str:
+    if isinstance(v, float) and v.is_integer():
+        return f"{v:g}"
+    if isinstance(v, (list, tuple, dict)):
+        return json.dumps(v, separators=(",", ":"))
+    return str(v)
+
+
+def _finish(fig: Any, path: Path, formats: Sequence[str]) -> Path:
+    plt = _pyplot()
+    written = save_figure(fig, path, formats=formats)
+    plt.close(fig)
+    return written[0]
+
 
 def _figure_grid(n: int, sizes: Sequence[tuple[float, float]]):
     plt = _pyplot()
@@ -63,16 +93,17 @@ def _figure_grid(n: int, sizes: Sequence[tuple[float, float]]):
     return fig, list(axes.flat[:n])
 
 
-def plot_trajectories(out_dir: Path, rows: Sequence[dict], path: Path, manifest: dict) -> Path | None:
-    """One panel per world: the stored trajectories of every controller overlaid."""
-    plt = _pyplot()
+def plot_trajectories(out_dir: Path, rows: Sequence[dict], path: Path, manifest: dict,
+                      formats: Sequence[str] = FIGURE_FORMATS) -> Path | None:
+    """One panel per world: the stored trajectories of every controller overlaid in its
+    colour, the start, and every goal the runs had (a swept ``robots[i].goal`` adds its
+    values)."""
     from matplotlib.lines import Line2D
     worlds = scenario_paths(out_dir, manifest)
     names = [n for n in dict.fromkeys(r["scenario"] for r in rows) if n in worlds]
     if not names:
         return None
-    controllers = list(dict.fromkeys(r["controller"] for r in rows))
-    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    colors = controller_colors(rows)
     sims = {}
     for n in names:   # the world only: the scenario's own controllers need not be importable here
         try:
@@ -101,121 +132,320 @@ def plot_trajectories(out_dir: Path, rows: Sequence[dict], path: Path, manifest:
                 if key not in data:
                     continue
                 traj = data[key]
-            c = row["controller"]
-            color = colors[controllers.index(c) % len(colors)]
+            color = mpl_color(colors[row["controller"]])
             if len(traj):
-                ax.plot(traj[:, 1], traj[:, 2], "-", color=color, lw=1.0, alpha=0.75, zorder=10)
-        if sim.robots:
-            robot = sim.robots[0]
-            ax.plot(robot.start.x, robot.start.y, "o", color="black", ms=5, zorder=11)
-            if robot.goal is not None:
-                ax.plot(*robot.goal, "*", color="gold", ms=13, mec="black", mew=0.6, zorder=11)
+                ax.plot(traj[:, 1], traj[:, 2], "-", color=color, lw=1.0, alpha=0.8, zorder=10)
+        _starts_and_goals(ax, sim, [r for r in rows if r["scenario"] == name])
         ax.set_title(name, fontsize=10)
-    handles = [Line2D([], [], color=colors[i % len(colors)], lw=2, label=c) for i, c in enumerate(controllers)]
+        ax.set_xlabel("x [m]", fontsize=8)
+        ax.set_ylabel("y [m]", fontsize=8)
+        ax.tick_params(labelsize=7)
+    handles = [Line2D([], [], color=mpl_color(c), lw=2, label=n) for n, c in colors.items()]
+    handles += [Line2D([], [], label="start", **marker_style(START_MARK.marker, "text", START_MARK.size)),
+                Line2D([], [], label="goal", **marker_style(GOAL_MARK.marker, "goal", GOAL_MARK.size))]
     width, height = fig.get_size_inches()
-    ncol = max(1, min(6, len(handles), int(width // 1.7)))   # a narrow figure: legend rows, not clipping
+    ncol = max(1, min(8, len(handles), int(width // 1.6)))   # a narrow figure: legend rows, not clipping
     legend_rows = -(-len(handles) // ncol)
     fig.legend(handles=handles, loc="upper center", ncol=ncol, fontsize=9, frameon=False)
     fig.tight_layout(rect=(0, 0, 1, 1 - (0.15 + 0.3 * legend_rows) / height))
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    return path
+    return _finish(fig, path, formats)
 
 
-def plot_success(summary: Sequence[dict], path: Path) -> Path | None:
-    """Success rate per scenario and controller: bars with 95 % Wilson intervals, or, for
-    more than 40 pairs, a scenario x controller map with the rates written in."""
-    plt = _pyplot()
-    if not summary:
-        return None
+def _starts_and_goals(ax: Any, sim: Simulation, rows: Sequence[dict]) -> None:
+    """The first robot's start, and the goal of every run (a swept goal: each of its values)."""
+    if not sim.robots:
+        return
+    robot = sim.robots[0]
+    ax.plot(robot.start.x, robot.start.y, zorder=11, **marker_style(START_MARK.marker, "text", START_MARK.size))
+    index = {r.name: i for i, r in enumerate(sim.robots)}
+    goals: dict[tuple[float, float], None] = {}
+    for row in rows or [{}]:
+        i = index.get(row.get("robot"), 0)
+        goal = sim.robots[i].goal
+        for key, value in (row.get("params") or {}).items():
+            m = _GOAL_KEY.match(key)
+            if m and int(m.group(1)) == i:
+                goal = value
+        if goal is not None:
+            goals[(float(goal[0]), float(goal[1]))] = None
+    for gx, gy in goals:
+        ax.plot(gx, gy, zorder=12, **marker_style(GOAL_MARK.marker, "goal", GOAL_MARK.size))
+
+
+# success -------------------------------------------------------------------------------------------
+def _pooled_success(summary: Sequence[dict]) -> dict[tuple[str, str], list[int]]:
+    """(scenario, controller) -> [reached, runs], swept values pooled."""
     counts: dict[tuple[str, str], list[int]] = {}
-    for s in summary:  # pool swept values: success per scenario and controller
+    for s in summary:
         kn = counts.setdefault((s["scenario"], s["controller"]), [0, 0])
         kn[0] += s["reached"]
         kn[1] += s["runs"]
+    return counts
+
+
+def _dodge(j: int, m: int, width: float = 0.8) -> float:
+    """Offset of the j-th of m series around a category's position."""
+    return (j - (m - 1) / 2) * width / max(m, 1)
+
+
+def _category_axis(ax: Any, labels: Sequence[str], m: int) -> None:
+    """Categories top to bottom on the y axis, alternate rows shaded (long lists stay legible)."""
+    n = len(labels)
+    ax.set_yticks(range(n))
+    ax.set_yticklabels(labels, fontsize=8 if n <= 30 else 7)
+    ax.set_ylim(n - 0.5, -0.5)
+    for i in range(0, n, 2):
+        ax.axhspan(i - 0.5, i + 0.5, color=(0, 0, 0, 0.035), lw=0, zorder=0)
+
+
+def _series_legend(ax: Any, handles: Sequence[Any], title: str | None = None) -> None:
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=8,
+              frameon=False, title=title, title_fontsize=8)
+
+
+def plot_success(summary: Sequence[dict], path: Path, formats: Sequence[str] = FIGURE_FORMATS) -> Path | None:
+    """Success rate [%] per scenario (rows) and controller (a dot each, its colour) with the
+    95 % Wilson interval as whiskers; swept values pooled."""
+    if not summary:
+        return None
+    plt = _pyplot()
+    from matplotlib.lines import Line2D
+    counts = _pooled_success(summary)
+    scenarios = list(dict.fromkeys(k[0] for k in counts))
+    colors = controller_colors(summary)
+    m = len(colors)
+    height = min(40.0, max(2.6, 1.3 + len(scenarios) * (0.16 + 0.07 * m)))
+    fig, ax = plt.subplots(figsize=(6.4, height))
+    _category_axis(ax, scenarios, m)
+    for j, (c, color) in enumerate(colors.items()):
+        ys, xs, lo, hi = [], [], [], []
+        for i, sc in enumerate(scenarios):
+            if (sc, c) not in counts:
+                continue
+            k, n = counts[sc, c]
+            a, b = wilson_interval(k, n)
+            ys.append(i + _dodge(j, m))
+            xs.append(100.0 * k / n)
+            lo.append(100.0 * (k / n - a))
+            hi.append(100.0 * (b - k / n))
+        ax.errorbar(xs, ys, xerr=[lo, hi], fmt="o", color=mpl_color(color), ms=4.5, mec=mpl_color("robot_edge"),
+                    mew=0.4, elinewidth=1.2, capsize=2, zorder=3, label=c)
+    ax.set_xlim(-3, 103)
+    ax.set_xlabel("success rate [%] (95 % Wilson interval)")
+    ax.set_title("Success rate per scenario and controller", fontsize=10)
+    ax.grid(axis="x", alpha=0.3)
+    runs = sorted({n for _, n in counts.values()})
+    _series_legend(ax, [Line2D([], [], ls="", marker="o", color=mpl_color(c), label=n) for n, c in colors.items()],
+                   title=f"controller ({'/'.join(map(str, runs))} runs per dot)" if len(runs) <= 3 else "controller")
+    return _finish(fig, path, formats)
+
+
+def plot_success_map(summary: Sequence[dict], path: Path, formats: Sequence[str] = FIGURE_FORMATS) -> Path | None:
+    """A scenario x controller map of the success rate [%], each cell's number in black or
+    white by the cell's luminance (a colour-blind-safe map, cividis)."""
+    counts = _pooled_success(summary)
     scenarios = list(dict.fromkeys(k[0] for k in counts))
     controllers = list(dict.fromkeys(k[1] for k in counts))
-    if len(scenarios) * len(controllers) > 40:
-        rate = np.full((len(scenarios), len(controllers)), np.nan)
-        for (sc, c), (k, n) in counts.items():
-            rate[scenarios.index(sc), controllers.index(c)] = k / n
-        fig, ax = plt.subplots(figsize=(2.0 + 1.1 * len(controllers), 1.0 + 0.28 * len(scenarios)))
-        im = ax.imshow(rate, cmap="RdYlGn", vmin=0, vmax=1, aspect="auto")
-        for i in range(len(scenarios)):
-            for j in range(len(controllers)):
-                if np.isfinite(rate[i, j]):
-                    ax.text(j, i, f"{100 * rate[i, j]:.0f}", ha="center", va="center", fontsize=7)
-        ax.set_xticks(range(len(controllers)))
-        ax.set_xticklabels(controllers, rotation=30, ha="right", fontsize=8)
-        ax.set_yticks(range(len(scenarios)))
-        ax.set_yticklabels(scenarios, fontsize=7)
-        fig.colorbar(im, ax=ax, fraction=0.05, label="success rate")
-    else:
-        width = 0.8 / len(controllers)
-        fig, ax = plt.subplots(figsize=(min(16.0, max(5.0, 0.3 * len(scenarios) * len(controllers) + 2)), 3.8))
-        for j, c in enumerate(controllers):
-            xs, ys, errs = [], [], [[], []]
-            for i, sc in enumerate(scenarios):
-                if (sc, c) not in counts:
-                    continue
-                k, n = counts[sc, c]
-                lo, hi = wilson_interval(k, n)
-                xs.append(i + (j - (len(controllers) - 1) / 2) * width)
-                ys.append(k / n)
-                errs[0].append(max(0.0, k / n - lo))
-                errs[1].append(max(0.0, hi - k / n))
-            ax.bar(xs, ys, width=width * 0.95, yerr=errs, capsize=2, label=c)
-        ax.set_xticks(range(len(scenarios)))
-        ax.set_xticklabels(scenarios, rotation=30, ha="right", fontsize=8)
-        ax.set_ylim(0, 1.05)
-        ax.set_ylabel("success rate")
-        ax.legend(fontsize=7, ncol=min(4, len(controllers)))
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    return path
+    if len(scenarios) < 2 or len(controllers) < 2:
+        return None
+    plt = _pyplot()
+    rate = np.full((len(scenarios), len(controllers)), np.nan)
+    for (sc, c), (k, n) in counts.items():
+        rate[scenarios.index(sc), controllers.index(c)] = 100.0 * k / n
+    fig, ax = plt.subplots(figsize=(2.2 + 0.95 * len(controllers), 1.4 + 0.3 * len(scenarios)))
+    cmap = plt.get_cmap("cividis")
+    im = ax.imshow(rate, cmap=cmap, vmin=0, vmax=100, aspect="auto")
+    size = 8 if len(controllers) <= 8 else 7
+    for i in range(len(scenarios)):
+        for j in range(len(controllers)):
+            if np.isfinite(rate[i, j]):
+                ax.text(j, i, f"{rate[i, j]:.0f}", ha="center", va="center", fontsize=size,
+                        color=contrast_text(cmap(rate[i, j] / 100.0)))
+    ax.set_xticks(range(len(controllers)))
+    ax.set_xticklabels(controllers, rotation=30, ha="right", fontsize=8)
+    ax.set_yticks(range(len(scenarios)))
+    ax.set_yticklabels(scenarios, fontsize=8 if len(scenarios) <= 30 else 7)
+    ax.set_title("Success rate [%]", fontsize=10)
+    fig.colorbar(im, ax=ax, fraction=0.05, pad=0.02, label="success rate [%]")
+    return _finish(fig, path, formats)
+
+
+# distributions --------------------------------------------------------------------------------------
+def _metric_values(rows: Sequence[dict], metric: str) -> dict[tuple[str, str], list[float]]:
+    """(scenario, controller) -> the metric of its successful runs."""
+    out: dict[tuple[str, str], list[float]] = {}
+    for r in rows:
+        key = (r["scenario"], r["controller"])
+        out.setdefault(key, [])
+        v = (r.get("metrics") or {}).get(metric)
+        if r["status"] == "reached_goal" and v is not None and math.isfinite(float(v)):
+            out[key].append(float(v))
+    return out
+
+
+def plot_distribution(rows: Sequence[dict], metric: str, path: Path,
+                      formats: Sequence[str] = FIGURE_FORMATS) -> Path | None:
+    """``metric`` of the successful runs per scenario (rows) and controller: a box (quartiles,
+    whiskers to 1.5 IQR) over every run as a dot, in the controller's colour."""
+    values = _metric_values(rows, metric)
+    if not any(values.values()):
+        return None
+    plt = _pyplot()
+    from matplotlib.lines import Line2D
+    scenarios = list(dict.fromkeys(k[0] for k in values))
+    colors = controller_colors(rows)
+    m = len(colors)
+    height = min(40.0, max(2.6, 1.3 + len(scenarios) * (0.16 + 0.07 * m)))
+    fig, ax = plt.subplots(figsize=(6.4, height))
+    _category_axis(ax, scenarios, m)
+    rng = np.random.default_rng(0)   # the dots' jitter: the same picture every time
+    width = 0.8 / max(m, 1)
+    for j, (c, color) in enumerate(colors.items()):
+        data, pos = [], []
+        for i, sc in enumerate(scenarios):
+            vals = values.get((sc, c)) or []
+            if vals:
+                data.append(vals)
+                pos.append(i + _dodge(j, m))
+        if not data:
+            continue
+        rgba = mpl_color(color)
+        ax.boxplot(data, positions=pos, widths=width * 0.85, manage_ticks=False, showfliers=False, **_horizontal(),
+                   patch_artist=True, zorder=2,
+                   boxprops={"facecolor": (*rgba[:3], 0.25), "edgecolor": rgba, "linewidth": 1.0},
+                   medianprops={"color": rgba, "linewidth": 1.6}, whiskerprops={"color": rgba},
+                   capprops={"color": rgba})
+        for vals, y in zip(data, pos):
+            jitter = rng.uniform(-0.3, 0.3, len(vals)) * width
+            ax.plot(vals, y + jitter, "o", color=rgba, ms=2.6, mec="none", alpha=0.9, zorder=3)
+    label = METRIC_LABELS.get(metric, metric.replace("_", " "))
+    ax.set_xlabel(label)
+    name = label.split(" [")[0]
+    ax.set_title(f"{name[0].upper() + name[1:]} of the successful runs", fontsize=10)
+    ax.grid(axis="x", alpha=0.3)
+    _series_legend(ax, [Line2D([], [], lw=6, color=(*mpl_color(c)[:3], 0.5), label=n) for n, c in colors.items()],
+                   title="controller (box: quartiles, dots: runs)")
+    return _finish(fig, path, formats)
+
+
+def _horizontal() -> dict[str, Any]:
+    import matplotlib
+    major, minor = (int(v) for v in matplotlib.__version__.split(".")[:2])
+    return {"orientation": "horizontal"} if (major, minor) >= (3, 10) else {"vert": False}
+
+
+# a metric against a swept parameter ------------------------------------------------------------------
+def swept_params(rows: Sequence[dict]) -> list[str]:
+    """Parameters with at least two values over the rows (numbers, names, lists: any)."""
+    values: dict[str, set[str]] = {}
+    for r in rows:
+        for k, v in (r.get("params") or {}).items():
+            values.setdefault(k, set()).add(json.dumps(v, sort_keys=True))
+    return [k for k, vs in values.items() if len(vs) >= 2]
 
 
 def numeric_params(rows: Sequence[dict]) -> list[str]:
-    values: dict[str, set] = {}
+    """The swept parameters whose values are all numbers."""
+    out = []
+    for k in swept_params(rows):
+        vals = [(r.get("params") or {}).get(k) for r in rows if k in (r.get("params") or {})]
+        if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in vals):
+            out.append(k)
+    return out
+
+
+def _series(rows: Sequence[dict], param: str, metric: str, controller: str) -> dict[str, tuple]:
+    """value label -> (mean, half-width, n) of ``metric`` (``success``: the rate [%] with its
+    Wilson interval as (mean, (lo, hi)))."""
+    groups: dict[str, list[dict]] = {}
     for r in rows:
-        for k, v in (r.get("params") or {}).items():
-            if isinstance(v, (int, float)) and not isinstance(v, bool):
-                values.setdefault(k, set()).add(v)
-            else:
-                values.setdefault(k, set()).add(None)
-    return [k for k, vs in values.items() if None not in vs and len(vs) >= 2]
+        params = r.get("params") or {}
+        if r["controller"] == controller and param in params:
+            groups.setdefault(json.dumps(params[param], sort_keys=True), []).append(r)
+    out = {}
+    for key, members in groups.items():
+        if metric == "success":
+            k = sum(r["status"] == "reached_goal" for r in members)
+            lo, hi = wilson_interval(k, len(members))
+            out[key] = (100.0 * k / len(members), (100.0 * lo, 100.0 * hi), len(members))
+        else:
+            vals = [float(r["metrics"][metric]) for r in members if r["status"] == "reached_goal"
+                    and (r.get("metrics") or {}).get(metric) is not None]
+            mean, half = mean_ci(vals)
+            if mean is not None:
+                out[key] = (mean, half, len(vals))
+    return out
 
 
-def plot_metric_vs_param(rows: Sequence[dict], param: str, metric: str, path: Path) -> Path | None:
-    """Mean ``metric`` (95 % interval) over the successful runs versus ``param``, per controller."""
+def plot_metric_vs_param(rows: Sequence[dict], param: str, metric: str, path: Path,
+                         formats: Sequence[str] = FIGURE_FORMATS) -> Path | None:
+    """Mean ``metric`` with its 95 % interval (``success``: the rate with its Wilson interval)
+    against ``param``, one line per controller. Numbers on a numeric axis, other values (names,
+    lists) as categories; controllers whose results coincide are drawn dashed and hollow over
+    each other and named in the legend ("bug2_any = bug2"); other swept parameters are pooled."""
     plt = _pyplot()
-    controllers = list(dict.fromkeys(r["controller"] for r in rows))
-    fig, ax = plt.subplots(figsize=(5.5, 3.8))
-    any_points = False
-    for c in controllers:
-        by_value: dict[float, list[float]] = {}
-        for r in rows:
-            v = (r.get("params") or {}).get(param)
-            m = (r.get("metrics") or {}).get(metric)
-            if r["controller"] == c and r["status"] == "reached_goal" and v is not None and m is not None:
-                by_value.setdefault(float(v), []).append(float(m))
-        if not by_value:
-            continue
-        xs = sorted(by_value)
-        stats = [mean_ci(by_value[x]) for x in xs]
-        ax.errorbar(xs, [s[0] for s in stats], yerr=[s[1] or 0.0 for s in stats], marker="o", capsize=3,
-                    label=c)
-        any_points = True
-    if not any_points:
-        plt.close(fig)
+    colors = controller_colors(rows)
+    values = [(r.get("params") or {}).get(param) for r in rows if param in (r.get("params") or {})]
+    numeric = bool(values) and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in values)
+    order = sorted({json.dumps(v, sort_keys=True) for v in values},
+                   key=(lambda k: float(json.loads(k))) if numeric else (lambda k: k))
+    if len(order) < 2:
         return None
+    x_of = {k: (float(json.loads(k)) if numeric else float(i)) for i, k in enumerate(order)}
+    series = {c: _series(rows, param, metric, c) for c in colors}
+    series = {c: s for c, s in series.items() if s}
+    if not series:
+        return None
+    fig, ax = plt.subplots(figsize=(6.4, 3.8))
+    drawn: dict[str, str] = {}   # controller -> the one it coincides with
+    m = len(series)
+    span = (max(x_of.values()) - min(x_of.values())) or 1.0
+    for j, (c, s) in enumerate(series.items()):
+        same = next((d for d in drawn if drawn[d] == d and _same_series(series[d], s)), None)
+        drawn[c] = same or c
+        keys = [k for k in order if k in s]
+        # categories: dodge the controllers apart; numbers: a nudge of 0.6 % of the axis
+        shift = _dodge(j, m, 0.5) if not numeric else _dodge(j, m, 0.025 * span) if m > 1 else 0.0
+        xs = np.array([x_of[k] for k in keys]) + shift
+        ys = np.array([s[k][0] for k in keys])
+        if metric == "success":
+            err = np.array([[s[k][0] - s[k][1][0] for k in keys], [s[k][1][1] - s[k][0] for k in keys]])
+        else:
+            err = np.array([s[k][1] or 0.0 for k in keys])
+        color = mpl_color(colors[c])
+        label = c if same is None else f"{c} = {same} (same results)"
+        style = {"ls": "-", "mfc": color} if same is None else {"ls": "--", "mfc": "white"}
+        ax.errorbar(xs, ys, yerr=err, marker="o", ms=5, capsize=3, color=color, mec=color, lw=1.4,
+                    label=label, zorder=3 + (same is not None), **style)
+    label = METRIC_LABELS.get(metric, metric.replace("_", " "))
     ax.set_xlabel(param)
-    ax.set_ylabel(metric.replace("_", " ") + (" [m]" if metric == "path_length" else " [s]" if metric == "time_to_goal" else ""))
-    ax.set_title(f"{metric.replace('_', ' ')} vs {param} (successful runs)", fontsize=10)
-    ax.legend(fontsize=7)
+    ax.set_ylabel(label)
+    if not numeric:
+        ax.set_xticks([x_of[k] for k in order])
+        ax.set_xticklabels([_value_label(json.loads(k)) for k in order], rotation=20 if len(order) > 4 else 0,
+                           ha="right" if len(order) > 4 else "center", fontsize=8)
+    if metric == "success":
+        ax.set_ylim(-3, 103)
+    others = [p for p in swept_params(rows) if p != param]
+    note = "successful runs" if metric != "success" else "95 % Wilson interval"
+    pooled = f"; pooled over {', '.join(others)}" if others else ""
+    name = label.split(" [")[0]
+    ax.set_title(f"{name[0].upper() + name[1:]} vs {param} ({note}{pooled})", fontsize=10)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    return path
+    _series_legend(ax, ax.get_legend_handles_labels()[0], title="controller")
+    return _finish(fig, path, formats)
+
+
+def _same_series(a: dict[str, tuple], b: dict[str, tuple]) -> bool:
+    if a.keys() != b.keys():
+        return False
+    for k in a:
+        (ma, ha, na), (mb, hb, nb) = a[k], b[k]
+        if na != nb or not math.isclose(ma, mb, rel_tol=1e-9, abs_tol=1e-9):
+            return False
+        if (ha is None) != (hb is None):
+            return False
+        if ha is not None and not np.allclose(np.asarray(ha, dtype=float), np.asarray(hb, dtype=float),
+                                             rtol=1e-9, atol=1e-9):
+            return False
+    return True

@@ -110,5 +110,6 @@ def summarize(rows: Sequence[dict], by_group: bool = False) -> list[dict[str, An
             "path_length": mean_ci(path), "path_length_median": median(path),
             "time_to_goal": mean_ci(ttg), "time_to_goal_median": median(ttg),
             "collisions": mean_ci(coll),
+            "path_length_n": len(path), "time_to_goal_n": len(ttg), "collisions_n": len(coll),
         })
     return out

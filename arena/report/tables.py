@@ -10,14 +10,18 @@ r22    timeout
 
 from __future__ import annotations
 
+import json
 import sys
 from typing import Any, Sequence, TextIO
 
 from ..batch import FAILED_STATUSES
 from .statistics import params_key
 
-__all__ = ["print_table", "markdown", "print_summary", "summary_table", "tournament_table", "tournament_tables",
-           "fmt", "fmt_ci"]
+__all__ = ["print_table", "markdown", "print_summary", "summary_table", "summary_records", "latex_table",
+           "latex_escape", "tournament_table", "tournament_tables", "fmt", "fmt_ci", "SUMMARY_METRICS"]
+
+#: the metrics of a summary, each with columns mean, ci_low, ci_high, n in summary.csv
+SUMMARY_METRICS = ("path_length", "time_to_goal", "collisions")
 
 
 def print_table(header: Sequence[str], rows: Sequence[Sequence[str]], file: TextIO | None = None) -> None:
@@ -48,7 +52,8 @@ def summary_table(summary: Sequence[dict], first: str = "scenario") -> tuple[lis
             if k not in params:
                 params.append(k)
     header = ([first, "controller"] + params
-              + ["runs", "success [95 % CI]", "path length", "median path", "time to goal", "collisions", "failed"])
+              + ["runs", "success [95 % CI]", "path length [m]", "median path [m]", "time to goal [s]", "collisions",
+                 "failed"])
     rows = []
     for s in summary:
         lo, hi = s["success_ci"]
@@ -57,6 +62,99 @@ def summary_table(summary: Sequence[dict], first: str = "scenario") -> tuple[lis
             fmt_ci(s["path_length"]), fmt(s["path_length_median"]), fmt_ci(s["time_to_goal"]),
             fmt_ci(s["collisions"], 1), str(s["failed"])])
     return header, rows
+
+
+def summary_records(summary: Sequence[dict], first: str = "scenario") -> tuple[list[str], list[list[Any]]]:
+    """The summary as numbers (``summary.csv``): per row the scenario (or group), controller,
+    parameters, runs, reached, failed, then ``success_rate`` with ``success_ci_low``,
+    ``success_ci_high``, ``success_n``, and for each of :data:`SUMMARY_METRICS` its ``_mean``,
+    ``_ci_low``, ``_ci_high`` (95 % Student-t; equal to the mean for one run) and ``_n``, and
+    the median path length and time to goal. Missing values are empty cells.
+
+    >>> rows = [{"scenario": "w", "controller": "c", "params": {}, "status": "reached_goal",
+    ...          "metrics": {"path_length": v, "time_to_goal": 2 * v, "collisions": 0}} for v in (1.0, 3.0)]
+    >>> from arena.report.statistics import summarize
+    >>> header, table = summary_records(summarize(rows))
+    >>> dict(zip(header, table[0]))["path_length_mean"], dict(zip(header, table[0]))["path_length_n"]
+    (2.0, 2)
+    """
+    params: list[str] = []
+    for s in summary:
+        for k in s["params"]:
+            if k not in params:
+                params.append(k)
+    header = [first, "controller"] + params + ["runs", "reached", "failed", "success_rate", "success_ci_low",
+                                                 "success_ci_high", "success_n"]
+    for m in SUMMARY_METRICS:
+        header += [f"{m}_mean", f"{m}_ci_low", f"{m}_ci_high", f"{m}_n"]
+    header += ["path_length_median", "time_to_goal_median"]
+    rows = []
+    for s in summary:
+        lo, hi = s["success_ci"]
+        row: list[Any] = [s["scenario"], s["controller"]] + [_param_cell(s["params"].get(p, "")) for p in params]
+        row += [s["runs"], s["reached"], s["failed"], s["success"], lo, hi, s["runs"]]
+        for m in SUMMARY_METRICS:
+            mean, half = s[m]
+            n = s.get(f"{m}_n", "")
+            if mean is None:
+                row += ["", "", "", n]
+            else:
+                half = half or 0.0
+                row += [mean, mean - half, mean + half, n]
+        row += ["" if s["path_length_median"] is None else s["path_length_median"],
+                "" if s["time_to_goal_median"] is None else s["time_to_goal_median"]]
+        rows.append(row)
+    return header, rows
+
+
+def _param_cell(v: Any) -> Any:
+    if isinstance(v, (list, dict)):
+        return json.dumps(v, separators=(",", ":"))
+    return v
+
+
+_LATEX_SPECIALS = {"\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#", "_": r"\_",
+                   "{": r"\{", "}": r"\}", "~": r"\textasciitilde{}", "^": r"\textasciicircum{}"}
+
+
+def latex_escape(text: str) -> str:
+    r"""Text with LaTeX's special characters escaped; ``±`` as ``$\pm$``.
+
+    >>> print(latex_escape("bug2_any: 100 % & 40.7 ± 0.1"))
+    bug2\_any: 100 \% \& 40.7 $\pm$ 0.1
+    """
+    out = "".join(_LATEX_SPECIALS.get(ch, ch) for ch in str(text))
+    return out.replace("±", r"$\pm$")
+
+
+def latex_table(header: Sequence[str], rows: Sequence[Sequence[str]], *, caption: str | None = None,
+                label: str | None = None, left: int = 2) -> str:
+    r"""A ``booktabs`` table (``\toprule``, ``\midrule``, ``\bottomrule``; ``\usepackage{booktabs}``)
+    to ``\input`` in a paper: the first ``left`` columns left-aligned, the others right-aligned.
+
+    >>> print(latex_table(["world", "runs"], [["comb_1", "3"]], left=1))
+    \begin{table}[htbp]
+    \centering
+    \begin{tabular}{lr}
+    \toprule
+    world & runs \\
+    \midrule
+    comb\_1 & 3 \\
+    \bottomrule
+    \end{tabular}
+    \end{table}
+    """
+    spec = "l" * min(left, len(header)) + "r" * max(0, len(header) - left)
+    lines = [r"\begin{table}[htbp]", r"\centering"]
+    if caption:
+        lines.append(r"\caption{" + latex_escape(caption) + "}")
+    if label:
+        lines.append(r"\label{" + label + "}")
+    lines += [r"\begin{tabular}{" + spec + "}", r"\toprule", " & ".join(latex_escape(h) for h in header) + r" \\",
+              r"\midrule"]
+    lines += [" & ".join(latex_escape(c) for c in row) + r" \\" for row in rows]
+    lines += [r"\bottomrule", r"\end{tabular}", r"\end{table}"]
+    return "\n".join(lines)
 
 
 def markdown(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
