@@ -34,10 +34,11 @@ from .reference import Deviation, Reference
 
 __all__ = ["plot_run", "save_run_plot", "store_deviation", "RUN_LAYERS"]
 
-#: what the scene draws under a run's tracks: the world, zones, objects, goals, final poses
+#: what the scene draws under a run's tracks: the world, zones, objects, final poses (goals
+#: are drawn here, above the tracks)
 #: (robots are named in the legend, by colour: a name over a robot that reached its goal
 #: would sit on the goal)
-RUN_LAYERS = Layers(trails=False, sensors=False, events=False, starts=False, labels=False)
+RUN_LAYERS = Layers(trails=False, sensors=False, events=False, starts=False, labels=False, goals=False)
 
 #: event kinds a run plot leaves out of its markers (they are not places a controller chose)
 _NOT_PLACES = frozenset({"finished", "zone_enter", "zone_exit", "controller_error"})
@@ -68,7 +69,7 @@ def plot_run(result: RunResult | Simulation, ax: Any = None, *, sim: Simulation 
     if isinstance(result, Simulation):
         sim, result = result, result.result()
     from matplotlib.lines import Line2D
-    from matplotlib.patches import Patch
+    from matplotlib.patches import Circle, Patch
     world_size = sim.world.size if sim is not None else _extent(result)
     if ax is None:
         _, ax = figure(world_size)
@@ -93,7 +94,10 @@ def plot_run(result: RunResult | Simulation, ax: Any = None, *, sim: Simulation 
                                                                                START_MARK.size))] + handles
     goals = _goals(result, sim)
     for name, (gx, gy) in goals.items():
-        ax.plot(gx, gy, zorder=z + 3, **marker_style(GOAL_MARK.marker, colors.get(name, "goal"), GOAL_MARK.size))
+        color = colors.get(name, "goal")
+        if sim is not None:   # the goal tolerance, as in the view
+            ax.add_patch(Circle((gx, gy), sim.goal_tolerance, fc="none", ec=mpl_color(color), lw=1.2, zorder=z - 1))
+        ax.plot(gx, gy, zorder=z + 3, **marker_style(GOAL_MARK.marker, color, GOAL_MARK.size))
         if len(goals) > 1:   # whose goal: beside the star, never on it
             ax.annotate(name, (gx, gy), xytext=(8, 6), textcoords="offset points", ha="left", va="bottom",
                         fontsize=8, color=mpl_color("text"), zorder=z + 4,
