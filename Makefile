@@ -1,5 +1,5 @@
-# `make run`: the demo scenario headless; `make test`: the test suite; `make fuzz`: mutated scenarios.
-# All bootstrap .venv.
+# `make run`: the demo scenario headless; `make test`: the test suite; `make fuzz`: mutated scenarios;
+# `make gallery`: docs/gallery.md and its pictures. All bootstrap .venv.
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
@@ -9,7 +9,7 @@ export SDL_VIDEODRIVER ?= dummy
 export SDL_AUDIODRIVER ?= dummy
 export MPLBACKEND ?= Agg
 
-.PHONY: run test bench fuzz clean venv
+.PHONY: run test bench fuzz gallery clean venv
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -25,6 +25,9 @@ run: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q $(PYTEST_ARGS)
+
+gallery: $(STAMP)
+	$(BIN)/arena gallery
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_core.py

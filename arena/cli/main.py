@@ -7,7 +7,7 @@ import sys
 from typing import Sequence
 
 from ..errors import ArenaError, ConfigError
-from . import batch, bench, report, run, view  # noqa: F401  (they register their commands)
+from . import batch, bench, gallery, report, run, view  # noqa: F401  (they register their commands)
 from .registry import add_commands
 
 __all__ = ["main", "build_parser"]

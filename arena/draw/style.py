@@ -121,7 +121,7 @@ class Mark(NamedTuple):
 EVENT_STYLES: dict[str, Mark] = {
     "hit_point": Mark("x", "hit_point", "hit point", 11, True),
     "leave_point": Mark("+", "leave_point", "leave point", 12, True),
-    "discontinuity": Mark("d", "discontinuity", "discontinuity", 9, True),
+    "discontinuity": Mark("d", "discontinuity", "discontinuity", 8, True),
     "local_minimum": Mark("v", "local_minimum", "local minimum", 10, True),
     "collision": Mark("s", "collision", "collision", 6),
     "mode": Mark("^", "mode", "mode switch", 7),

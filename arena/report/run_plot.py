@@ -97,7 +97,7 @@ def plot_run(result: RunResult | Simulation, ax: Any = None, *, sim: Simulation 
         color = colors.get(name, "goal")
         if sim is not None:   # the goal tolerance, as in the view
             ax.add_patch(Circle((gx, gy), sim.goal_tolerance, fc="none", ec=mpl_color(color), lw=1.2, zorder=z - 1))
-        ax.plot(gx, gy, zorder=z + 3, **marker_style(GOAL_MARK.marker, color, GOAL_MARK.size))
+        ax.plot(gx, gy, zorder=z + 9, **marker_style(GOAL_MARK.marker, color, GOAL_MARK.size))
         if len(goals) > 1:   # whose goal: beside the star, never on it
             ax.annotate(name, (gx, gy), xytext=(8, 6), textcoords="offset points", ha="left", va="bottom",
                         fontsize=8, color=mpl_color("text"), zorder=z + 4,
