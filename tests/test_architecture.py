@@ -34,7 +34,7 @@ LAYERS: list[tuple[str, tuple[str, ...]]] = [
     ("view", ("arena/view/",)),
     ("video", ("arena/video.py",)),
     ("apps", ("arena/rewards.py", "arena/episodes.py", "arena/spaces.py", "arena/gym.py", "arena/pettingzoo.py",
-              "arena/bench.py")),
+              "arena/bench.py", "arena/gallery.py")),
     ("cli", ("arena/cli/",)),
     # the package's face: hands on the public API and imports what registers itself
     ("face", ("arena/__init__.py",)),

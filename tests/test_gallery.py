@@ -10,7 +10,7 @@ import pytest
 
 pytest.importorskip("pygame")
 
-from arena.cli.gallery import build_gallery  # noqa: E402
+from arena.gallery import build_gallery  # noqa: E402
 
 
 @pytest.mark.slow

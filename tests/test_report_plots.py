@@ -5,7 +5,7 @@ reference deviation against closed forms, and every PNG non-blank beside its SVG
 from __future__ import annotations
 
 import json
-import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -17,8 +17,8 @@ from arena.draw import EVENT_STYLES, GOAL_MARK, ROBOT_COLORS, resolve_color, rob
 from arena.errors import ConfigError
 from arena.report import Reference, load_reference, plot_run, summarize
 from arena.report.canvas import MPL_MARKERS, mpl_color
-from arena.report.plots import (plot_distribution, plot_metric_vs_param, plot_success, plot_success_map,
-                                swept_params)
+from arena.report.plots import plot_distribution, plot_success, plot_success_map
+from arena.report.scaling import plot_metric_vs_param, swept_params
 
 plt = pytest.importorskip("matplotlib.pyplot")
 
@@ -285,7 +285,7 @@ def _reopen(fn, *args):
     real = plots.save_figure
     plots.save_figure = lambda fig, path, formats=None, dpi=150: (figs.append(fig), [path])[1]
     try:
-        fn(*args, __import__("pathlib").Path("/nonexistent/x.png"))
+        fn(*args, Path("/nonexistent/x.png"))
     finally:
         plots.save_figure = real
     from matplotlib.backends.backend_agg import FigureCanvasAgg

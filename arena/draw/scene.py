@@ -151,9 +151,12 @@ class Scene:
             for robot in sim.robots:
                 canvas.marker(robot.start.x, robot.start.y, "o", color=robot_color(robot), size=6)
         if layers.sensors:
-            for robot in sim.robots:
+            hits: list[tuple[np.ndarray, str]] = []   # every robot's rays first, then the hit dots:
+            for robot in sim.robots:                  # the translucent rays blend in one layer
                 if robot.running:
-                    self._draw_sensors(canvas, robot)
+                    self._draw_sensors(canvas, robot, hits)
+            for ends, color in hits:
+                canvas.points(ends, color=color, size=3)
         if layers.trails:
             for robot in sim.robots:
                 pts = self._trail(robot)
@@ -177,17 +180,17 @@ class Scene:
         return np.vstack((pts, [[x, y]])) if len(pts) else pts
 
     # sensors ------------------------------------------------------------------------------------
-    def _draw_sensors(self, canvas: Canvas, robot: "Robot") -> None:
+    def _draw_sensors(self, canvas: Canvas, robot: "Robot", hits: list[tuple[np.ndarray, str]]) -> None:
         for sensor in robot.sensors:   # Bump switches are drawn with the body, on top of it
             reading = sensor.reading
             if isinstance(reading, Scan):
-                self._draw_scan(canvas, sensor, reading)
+                self._draw_scan(canvas, sensor, reading, hits)
             elif isinstance(reading, Range):
                 self._draw_range(canvas, sensor, reading)
             elif isinstance(reading, GPSFix) and reading.valid:
                 canvas.marker(reading.x, reading.y, "x", color="gps", size=7)
 
-    def _draw_scan(self, canvas: Canvas, sensor: Any, scan: Scan) -> None:
+    def _draw_scan(self, canvas: Canvas, sensor: Any, scan: Scan, hits: list[tuple[np.ndarray, str]]) -> None:
         ox, oy, _ = sensor.mount_pose()
         th = sensor.robot.pose[2]    # the reading's angles are in the body frame
         ranges = np.asarray(scan.ranges, dtype=float)
@@ -205,7 +208,7 @@ class Scene:
                 rays = ends[np.linspace(0, len(ends) - 1, cap).round().astype(int)]
             canvas.fan((ox, oy), rays, color=beam_color(color), width=1)
         if self.layers.scan_style in ("points", "both"):
-            canvas.points(ends, color=shade(color, 0.8), size=3)
+            hits.append((ends, shade(color, 0.8)))
 
     def _draw_range(self, canvas: Canvas, sensor: Any, reading: Range) -> None:
         ox, oy, _ = sensor.mount_pose()

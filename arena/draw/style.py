@@ -24,6 +24,7 @@ robot, a controller or an event kind looks the same everywhere:
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import TYPE_CHECKING, NamedTuple
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -242,6 +243,7 @@ def contrast_ratio(a: str, b: str) -> float:
     return (lb + 0.05) / (la + 0.05)
 
 
+@lru_cache(maxsize=1024)
 def legible_on(color: str, background: str, ratio: float = 4.5) -> str:
     """``color``, lightened or darkened just enough to reach a WCAG contrast ``ratio`` (4.5:
     body text) with ``background`` -- a robot's colour as text on the HUD.
@@ -258,6 +260,7 @@ def legible_on(color: str, background: str, ratio: float = 4.5) -> str:
     return "#ffffff" if lighten else "#000000"
 
 
+@lru_cache(maxsize=1024)
 def contrast_text(background: str | tuple[float, ...]) -> str:
     """Black or white, whichever contrasts more with ``background`` (WCAG contrast ratio)."""
     lum = luminance(background)

@@ -11,7 +11,7 @@ collisions (:mod:`.statistics`). Files:
   quantity (``success_rate``, ``success_ci_low``, ..., ``path_length_mean``,
   ``path_length_ci_low``, ``path_length_ci_high``, ``path_length_n``, ...), for analysis;
 - ``summary.tex`` (and ``summary_groups.tex``): booktabs tables for a LaTeX paper;
-- figures, each as PNG and SVG (:mod:`.plots`): ``trajectories``, ``success`` (dot and
+- figures, each as PNG and SVG (:mod:`.plots`, :mod:`.scaling`): ``trajectories``, ``success`` (dot and
   whisker), ``success_map`` (scenario x controller), ``path_length`` and ``time_to_goal``
   (box and strip per scenario x controller), and ``<metric>_vs_<param>`` for every swept or
   scenario parameter with several values (numbers or names).
@@ -28,8 +28,8 @@ from typing import Sequence
 
 from ..batch import FAILED_STATUSES, read_results
 from ..errors import ConfigError
-from .plots import (load_manifest, plot_distribution, plot_metric_vs_param, plot_success, plot_success_map,
-                    plot_trajectories, swept_params)
+from .plots import load_manifest, plot_distribution, plot_success, plot_success_map, plot_trajectories
+from .scaling import plot_metric_vs_param, swept_params
 from .statistics import summarize
 from .tables import fmt, latex_table, markdown, print_summary, summary_records, summary_table, tournament_tables
 

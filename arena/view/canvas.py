@@ -93,16 +93,15 @@ def font(size: int, cache: dict | None = None) -> Any:
         found = fonts[size] = pg.font.Font(path, size if path else round(size * 1.3))
     return found
 
-_KEY = (255, 0, 254)       # colour key of the translucent-lines layer (no picture colour)
 _DASH, _GAP = 9.0, 6.0     # dashed lines [px]
 
 
 class PygameCanvas(Canvas):
     """Implements the :class:`arena.draw.Canvas` protocol on a pygame Surface.
 
-    Translucent lines (lidar beams, grid lines) go to one layer that is blended onto the
-    surface in one blit when the next primitive comes (or at :meth:`flush`): a robot's beams
-    overlap without darkening each other, and thousands of rays cost one blend.
+    Translucent lines (lidar beams, grid lines) go to one per-pixel-alpha layer that is
+    blended onto the surface in one blit when the next primitive comes (or at :meth:`flush`):
+    a robot's beams overlap without darkening each other, and thousands of rays cost one blend.
     """
 
     def __init__(self, surface: Any, camera: Camera, cache: dict | None = None) -> None:
@@ -110,7 +109,7 @@ class PygameCanvas(Canvas):
         self.surface = surface
         self.camera = camera
         self.cache = cache if cache is not None else {}
-        self._pending: tuple[int, Any] | None = None   # (alpha, dirty rect) of the lines layer
+        self._pending: Any = None   # the dirty rectangle of the lines layer
 
     def _rgba(self, color: str) -> tuple[int, int, int, int]:
         return resolve_color(color)
@@ -119,60 +118,47 @@ class PygameCanvas(Canvas):
         return self.camera.to_screen_array(points).tolist()
 
     # the translucent-lines layer ------------------------------------------------------------
-    def _layer(self, alpha: int) -> Any:
-        if self._pending is not None and self._pending[0] != alpha:
-            self.flush()
+    def _layer(self) -> Any:
         layer = self.cache.get("lines_layer")
         if layer is None or layer.get_size() != self.surface.get_size():
-            layer = self.pg.Surface(self.surface.get_size(), 0, 32)
-            layer.fill(_KEY)
-            layer.set_colorkey(_KEY)
+            layer = self.pg.Surface(self.surface.get_size(), self.pg.SRCALPHA, 32)
+            layer.fill((0, 0, 0, 0))
             self.cache["lines_layer"] = layer
-        if self._pending is None:
-            self._pending = (alpha, None)
         return layer
 
     def _dirty(self, rect: Any) -> None:
-        alpha, dirty = self._pending  # type: ignore[misc]
-        if dirty is None:
-            dirty = rect.copy()
+        if self._pending is None:
+            self._pending = rect
         else:
-            dirty.union_ip(rect)
-        self._pending = (alpha, dirty)
+            self._pending.union_ip(rect)
 
     def flush(self) -> None:
         if self._pending is None:
             return
-        alpha, dirty = self._pending
-        self._pending = None
-        if dirty is None:
-            return
         layer = self.cache["lines_layer"]
-        dirty = dirty.clip(layer.get_rect())
-        layer.set_alpha(alpha)
+        dirty = self._pending.clip(layer.get_rect())
+        self._pending = None
         self.surface.blit(layer, dirty.topleft, dirty)
-        layer.fill(_KEY, dirty)
+        layer.fill((0, 0, 0, 0), dirty)
 
-    def _lines(self, pairs: Any, rgba: tuple[int, int, int, int], width: int) -> None:
-        """Segments ``[(p, q), ...]`` in screen pixels, opaque or through the layer."""
+    def _lines(self, segs: np.ndarray, rgba: tuple[int, int, int, int], width: int) -> None:
+        """Segments ``(N, 4)`` in screen pixels (x0, y0, x1, y1), opaque or through the layer."""
+        if not len(segs):
+            return
         line = self.pg.draw.line
+        pts = segs.tolist()
         if rgba[3] == 255:
             self.flush()
             surface = self.surface
-            for p, q in pairs:
-                line(surface, rgba, p, q, width)
+            for x0, y0, x1, y1 in pts:
+                line(surface, rgba, (x0, y0), (x1, y1), width)
             return
-        layer = self._layer(rgba[3])
-        rgb = rgba[:3]
-        rect = None
-        for p, q in pairs:
-            r = line(layer, rgb, p, q, width)
-            if rect is None:
-                rect = r
-            else:
-                rect.union_ip(r)
-        if rect is not None:
-            self._dirty(rect)
+        layer = self._layer()   # per-pixel alpha: a pixel keeps the last line's colour, no darkening
+        for x0, y0, x1, y1 in pts:
+            line(layer, rgba, (x0, y0), (x1, y1), width)
+        lo = np.floor(np.minimum(segs[:, :2], segs[:, 2:]).min(axis=0)) - width - 1
+        hi = np.ceil(np.maximum(segs[:, :2], segs[:, 2:]).max(axis=0)) + width + 1
+        self._dirty(self.pg.Rect(int(lo[0]), int(lo[1]), int(hi[0] - lo[0]), int(hi[1] - lo[1])))
 
     # primitives -------------------------------------------------------------------------------
     def polygon(self, points, *, fill, outline=None, width=1):
@@ -206,15 +192,15 @@ class PygameCanvas(Canvas):
 
     def segments(self, segs, *, color, width=1):
         segs = np.asarray(segs, dtype=float).reshape(-1, 4)
-        a = self.camera.to_screen_array(segs[:, :2]).tolist()
-        b = self.camera.to_screen_array(segs[:, 2:]).tolist()
-        self._lines(zip(a, b), self._rgba(color), width)
+        screen = np.hstack((self.camera.to_screen_array(segs[:, :2]), self.camera.to_screen_array(segs[:, 2:])))
+        self._lines(screen, self._rgba(color), width)
 
     def fan(self, origin, ends, *, color, width=1):
         # One draw.line per ray is faster than a single zig-zag draw.lines (which draws every
         # ray twice): pixels, not calls, dominate.
-        o = self.camera.to_screen(*origin)
-        self._lines(((o, end) for end in self.camera.to_screen_array(ends).tolist()), self._rgba(color), width)
+        ends = self.camera.to_screen_array(ends)
+        o = np.broadcast_to(np.asarray(self.camera.to_screen(*origin)), ends.shape)
+        self._lines(np.hstack((o, ends)), self._rgba(color), width)
 
     def polyline(self, points, *, color, width=1, closed=False, dashed=False):
         self.flush()
