@@ -60,12 +60,14 @@ def save_figure(fig: Any, path: Path, formats: Sequence[str] | None = ("png", "s
     """Write ``fig`` as ``path`` (``formats=None``: in its own suffix's format) or as
     ``path`` with each of ``formats`` (PNG for pages and slides, SVG or PDF for papers),
     cropped to what is drawn (legends outside the axes included). Returns the files."""
+    import matplotlib
     path = Path(path)
     targets = [path] if not formats else [path.with_suffix("." + f.lstrip(".")) for f in formats]
-    for target in targets:
-        target.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(target, dpi=dpi, bbox_inches="tight", pad_inches=0.08,
-                    metadata={"Date": None} if target.suffix == ".svg" else None)
+    with matplotlib.rc_context({"svg.hashsalt": "arena"}):   # the same SVG text for the same figure
+        for target in targets:
+            target.parent.mkdir(parents=True, exist_ok=True)
+            fig.savefig(target, dpi=dpi, bbox_inches="tight", pad_inches=0.08,
+                        metadata={"Date": None} if target.suffix == ".svg" else None)
     return targets
 
 
