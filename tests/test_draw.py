@@ -246,3 +246,31 @@ def test_hud_lines_show_status_score_and_teleop():
     assert lines[1] == "> r1  running  score 3  [teleop]"
     sim.scores["blue team"] = 7.5
     assert hud_lines(sim)[-1][0] == "scores: blue team 7.5"
+
+
+def test_layers_parse_exact_lists_changes_and_errors():
+    from arena.draw import LAYER_NAMES
+    exact = Layers.parse("trails,beams,events,zones,grid,hud")
+    assert exact.on() == ["zones", "trails", "sensors", "events", "grid", "hud"]
+    changed = Layers.parse("-trails,+grid,-scale")
+    assert set(Layers().on()) - set(changed.on()) == {"trails", "scale"} and changed.grid
+    assert Layers.parse(None) == Layers() and Layers.parse(" ") == Layers()
+    with pytest.raises(arena.ConfigError, match="not both"):
+        Layers.parse("trails,-grid")
+    with pytest.raises(arena.ConfigError, match="did you mean 'sensors'"):
+        Layers.parse("sensor")
+    for name in LAYER_NAMES:        # every layer name is a switch of the dataclass
+        assert Layers.parse(name).on() == [name]
+
+
+def test_event_kinds_keep_their_marker_in_every_layer_of_the_scene():
+    """One marker per event kind: the scene emits each kind with the table's marker and colour."""
+    from arena.draw import EVENT_STYLES
+    sim = _sim()
+    kinds = [k for k, m in EVENT_STYLES.items() if m.marker]
+    for i, kind in enumerate(kinds):
+        sim.emit(kind, robot="r1", x=0.1 * (i + 1), y=0.5)
+    markers = {(round(c.args[0], 6), c.args[2], c.kwargs["color"], c.kwargs["size"]) for c in _record(sim).of_kind("marker")}
+    for i, kind in enumerate(kinds):
+        m = EVENT_STYLES[kind]
+        assert (round(0.1 * (i + 1), 6), m.marker, m.color, m.size) in markers, kind
