@@ -108,7 +108,7 @@ class _GifWriter:
     @staticmethod
     def _image_block(indices: np.ndarray, left: int, top: int) -> bytes:
         """Image descriptor and LZW data of ``indices`` placed at (left, top), from Pillow."""
-        frame = Image.fromarray(np.ascontiguousarray(indices), "P")
+        frame = Image.fromarray(np.ascontiguousarray(indices, dtype=np.uint8))   # "L"; the palette makes it "P"
         frame.putpalette(list(range(256)) * 3)   # any full table: only the indices are kept
         buf = io.BytesIO()
         frame.save(buf, "GIF", optimize=False)
