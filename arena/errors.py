@@ -7,7 +7,7 @@ the CLI can print it in one or two lines and exit with status 2.
 
 from __future__ import annotations
 
-__all__ = ["ArenaError", "ConfigError", "ControllerError"]
+__all__ = ["ArenaError", "ConfigError", "ControllerError", "ConfigWarning"]
 
 
 class ArenaError(Exception):
@@ -54,3 +54,8 @@ class ConfigError(ArenaError):
 
 class ControllerError(ArenaError):
     """A controller could not be loaded or was given a robot it cannot drive."""
+
+
+class ConfigWarning(UserWarning):
+    """Input arena reads but part of which it ignores (a map file's key map_server does not
+    know): issued with :func:`warnings.warn`, naming the file and what was ignored."""

@@ -69,6 +69,14 @@ class OccupancyGrid:
                 out[yd, xd] |= src[ys, xs]
         return OccupancyGrid(out, self.resolution, self.origin)
 
+    def rectangles(self) -> np.ndarray:
+        """:func:`grid_rectangles` of the cells, computed once (a grid's cells are not
+        changed once it is made: :meth:`inflated` and the planners make new grids)."""
+        rects = self.__dict__.get("_rectangles")
+        if rects is None:
+            rects = self.__dict__["_rectangles"] = grid_rectangles(self.cells)
+        return rects
+
     @property
     def extent(self) -> tuple[float, float, float, float]:
         """(xmin, xmax, ymin, ymax) in metres."""
@@ -77,51 +85,61 @@ class OccupancyGrid:
                 self.origin[1], self.origin[1] + h * self.resolution)
 
 
-def _runs(row: np.ndarray) -> list[tuple[int, int]]:
-    """[start, stop) index pairs of True runs in a 1-D boolean array."""
-    padded = np.concatenate(([False], row, [False])).astype(np.int8)
-    edges = np.flatnonzero(np.diff(padded))
-    return list(zip(edges[0::2].tolist(), edges[1::2].tolist()))
+def _row_runs(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(row, start, stop)`` of every run of True in each row of a 2-D boolean array
+    (``[start, stop)``), in row-major order: rows ascending, then starts."""
+    h, w = rows.shape
+    padded = np.zeros((h, w + 2), dtype=bool)
+    padded[:, 1:-1] = rows
+    flips = np.flatnonzero(padded[:, 1:] != padded[:, :-1])   # a run's start, then its stop
+    row, col = np.divmod(flips, w + 1)
+    return row[0::2], col[0::2], col[1::2]
 
 
 def grid_rectangles(cells: np.ndarray) -> np.ndarray:
     """Cover occupied cells with axis-aligned rectangles ``[ix0, iy0, ix1, iy1)``.
 
     Runs of occupied cells in each row are extended upwards while the row above has the
-    identical run, so a wall of any thickness becomes a few solid boxes.
+    identical run, so a wall of any thickness becomes a few solid boxes. Sorted by
+    ``(iy0, ix0)``. Vectorised: the runs of every row at once, then each chain of one run in
+    consecutive rows is one rectangle.
     """
-    open_runs: dict[tuple[int, int], int] = {}
-    rects: list[tuple[int, int, int, int]] = []
-    for iy in range(cells.shape[0]):
-        runs = set(_runs(cells[iy]))
-        for run in list(open_runs):
-            if run not in runs:
-                rects.append((run[0], open_runs.pop(run), run[1], iy))
-        for run in runs:
-            open_runs.setdefault(run, iy)
-    for run, y0 in open_runs.items():
-        rects.append((run[0], y0, run[1], cells.shape[0]))
-    rects.sort(key=lambda r: (r[1], r[0]))
-    return np.array(rects, dtype=np.int64).reshape(-1, 4)
+    row, a, b = _row_runs(np.asarray(cells, dtype=bool))
+    if row.size == 0:
+        return np.zeros((0, 4), dtype=np.int64)
+    order = np.lexsort((row, b, a))   # the same run in consecutive rows: adjacent
+    row, a, b = row[order], a[order], b[order]
+    new = np.ones(row.size, dtype=bool)
+    new[1:] = (a[1:] != a[:-1]) | (b[1:] != b[:-1]) | (row[1:] != row[:-1] + 1)
+    first = np.flatnonzero(new)
+    last = np.append(first[1:], row.size) - 1
+    rects = np.column_stack([a[first], row[first], b[first], row[last] + 1]).astype(np.int64)
+    return rects[np.lexsort((rects[:, 0], rects[:, 1]))]
 
 
 def grid_boundary_segments(grid: OccupancyGrid) -> np.ndarray:
     """World segments ``(x0, y0, x1, y1)`` along every occupied/free cell boundary.
 
     Collinear unit edges are merged, so a straight wall is one segment. Outside the grid
-    counts as free, so obstacles touching the image border get their outer face too.
+    counts as free, so obstacles touching the image border get their outer face too. The
+    horizontal segments come first (by y, then x), then the vertical ones (by x, then y).
     """
-    cells = np.pad(grid.cells, 1, constant_values=False)
+    cells = np.asarray(grid.cells, dtype=bool)
+    h, w = cells.shape
     res, (ox, oy) = grid.resolution, grid.origin
-    segs: list[tuple[float, float, float, float]] = []
-    horizontal = cells[1:, :] != cells[:-1, :]   # boundary y-lines between rows
-    for k in range(horizontal.shape[0]):
-        for a, b in _runs(horizontal[k, 1:-1]):
-            y = oy + k * res
-            segs.append((ox + a * res, y, ox + b * res, y))
-    vertical = cells[:, 1:] != cells[:, :-1]     # boundary x-lines between columns
-    for k in range(vertical.shape[1]):
-        for a, b in _runs(vertical[1:-1, k]):
-            x = ox + k * res
-            segs.append((x, oy + a * res, x, oy + b * res))
-    return np.array(segs, dtype=np.float64).reshape(-1, 4)
+    p = np.zeros((h + 2, w + 2), dtype=bool)
+    p[1:-1, 1:-1] = cells
+    across = p[1:] != p[:-1]             # (h+1, w+2): boundary y-lines between rows, False at both ends
+    flips = np.flatnonzero(across[:, 1:] != across[:, :-1])   # runs along x: start, stop, ...
+    k, col = np.divmod(flips, w + 1)
+    k, a, b = k[0::2], col[0::2], col[1::2]
+    y = oy + k * res
+    horizontal = np.column_stack([ox + a * res, y, ox + b * res, y])
+    along = p[:, 1:] != p[:, :-1]        # (h+2, w+1): boundary x-lines between columns
+    r, k = np.nonzero(along[1:] != along[:-1])                # runs along y, found row by row
+    order = np.argsort(k, kind="stable")                      # by column, then row
+    r, k = r[order], k[order]
+    k, a, b = k[0::2], r[0::2], r[1::2]
+    x = ox + k * res
+    vertical = np.column_stack([x, oy + a * res, x, oy + b * res])
+    return np.vstack([horizontal, vertical]).astype(np.float64).reshape(-1, 4)

@@ -1,9 +1,12 @@
 """The world: a pymunk Space with the static map, movable objects and zones.
 
+The world is the rectangle ``bounds`` (``origin`` to ``origin + size``, in any quadrant).
 The same world is available three ways: as pymunk shapes (``space``), as shapely
-geometry (``obstacle_geometry``, ``free_geometry``) and as an occupancy grid
-(``occupancy()``). Ray casters use ``static_segments`` and ``static_circles``, which
-are computed once per world.
+geometry (``obstacle_geometry``, ``free_geometry``; made when asked) and as an occupancy
+grid (``occupancy()``: a bitmap world's is the map's own grid). Placement questions
+(``is_free``) go to an index of the static map that merges nothing
+(:class:`~arena.config.placement.StaticIndex`). Ray casters use ``static_segments`` and
+``static_circles``, which are computed once per world.
 
 >>> from arena.config import Ctx, world_schema
 >>> spec = world_schema().check({"size": [4.0, 3.0], "obstacles": [
@@ -11,6 +14,8 @@ are computed once per world.
 >>> w = World.from_spec(spec)
 >>> w.is_free(0.5, 0.5), w.is_free(2.0, 1.5), w.is_free(5.0, 1.0)
 (True, False, False)
+>>> World((4.0, 3.0), origin=(-2.0, -1.5)).bounds
+(-2.0, -1.5, 2.0, 1.5)
 """
 
 from __future__ import annotations
@@ -27,9 +32,10 @@ from shapely import affinity
 from shapely.geometry import Polygon, box
 
 from .config.defaults import DEFAULTS
+from .config.placement import StaticIndex
 from .config.registry import SHAPES
 from .config.world import ObstacleSpec, WorldSpec, ZoneSpec, obstacle_union
-from .grid import OccupancyGrid, grid_boundary_segments, grid_rectangles
+from .grid import OccupancyGrid, grid_boundary_segments
 from .shapes import Shape
 
 __all__ = ["World", "Movable", "Zone", "COLLISION_ROBOT", "COLLISION_STATIC", "COLLISION_MOVABLE"]
@@ -103,15 +109,16 @@ def obstacle_of(spec: ObstacleSpec | dict[str, Any], name: str | None = None) ->
 class World:
     """The simulated world, built from a :class:`~arena.config.world.WorldSpec`."""
 
-    def __init__(self, size: tuple[float, float], *, border: bool = True, border_thickness: float = 1.0) -> None:
+    def __init__(self, size: tuple[float, float], *, origin: tuple[float, float] = (0.0, 0.0), border: bool = True,
+                 border_thickness: float = 1.0) -> None:
         self.size = (float(size[0]), float(size[1]))
+        self.origin = (float(origin[0]), float(origin[1]))
         self.space = pymunk.Space()
         self.space.gravity = (0.0, 0.0)
         self.space.collision_slop = 0.002   # metres: the default 0.1 is meant for pixels (DESIGN §7)
         self.space.iterations = 20
         self.bitmap: OccupancyGrid | None = None
-        self.static_polygons: list[Polygon] = []   # static obstacles (not the border)
-        self.static_shapes: list[Shape] = []       # their shapes, in the same order
+        self.static_shapes: list[Shape] = []       # static obstacles (not the border)
         self.movables: list[Movable] = []     # pushable objects and moving obstacles, in file order
         self.moving: list[Movable] = []       # the moving obstacles (a behaviour moves them)
         self.zones: list[Zone] = []
@@ -120,14 +127,21 @@ class World:
         self._segments_array: np.ndarray | None = None
         self._circles: list[tuple[float, float, float]] = []
         self._occupancy: dict[float, OccupancyGrid] = {}
+        self._index: StaticIndex | None = None
         self.border = border
         if border:
             self._add_border(border_thickness)
 
+    @property
+    def bounds(self) -> tuple[float, float, float, float]:
+        """The world rectangle ``(x0, y0, x1, y1)``: ``origin`` to ``origin + size``."""
+        (x0, y0), (w, h) = self.origin, self.size
+        return (x0, y0, x0 + w, y0 + h)
+
     # construction -----------------------------------------------------------------------------
     @classmethod
     def from_spec(cls, spec: WorldSpec) -> "World":
-        world = cls(spec.size, border=spec.border, border_thickness=spec.border_thickness)
+        world = cls(spec.size, origin=spec.origin, border=spec.border, border_thickness=spec.border_thickness)
         if spec.map is not None:
             world.add_bitmap(spec.map.grid)
         for obstacle in spec.obstacles:
@@ -139,6 +153,8 @@ class World:
                 world.add_static(obstacle, name=obstacle.name)
         for zone in spec.zones:
             world.add_zone(zone)
+        if "static_index" in spec.__dict__:   # the placement checks' index: the same static map
+            world._index = spec.static_index
         return world
 
     def _static_shape(self, shape: pymunk.Shape, kind: str, name: str, friction: float = 0.7) -> None:
@@ -149,14 +165,15 @@ class World:
         self.shape_owner[shape] = (kind, name)
 
     def _add_border(self, t: float) -> None:
-        w, h = self.size
-        for name, (x0, y0, x1, y1) in {
-            "south": (-t, -t, w + t, 0.0), "north": (-t, h, w + t, h + t),
-            "west": (-t, 0.0, 0.0, h), "east": (w, 0.0, w + t, h),
+        x0, y0, x1, y1 = self.bounds
+        for name, (a, b, c, d) in {
+            "south": (x0 - t, y0 - t, x1 + t, y0), "north": (x0 - t, y1, x1 + t, y1 + t),
+            "west": (x0 - t, y0, x0, y1), "east": (x1, y0, x1 + t, y1),
         }.items():
-            verts = [(x0, y0), (x1, y0), (x1, y1), (x0, y1)]
+            verts = [(a, b), (c, b), (c, d), (a, d)]
             self._static_shape(pymunk.Poly(self.space.static_body, verts, radius=0.0), "wall", name)
-        self._segments.append(np.array([[0, 0, w, 0], [w, 0, w, h], [w, h, 0, h], [0, h, 0, 0]], dtype=float))
+        self._segments.append(np.array([[x0, y0, x1, y0], [x1, y0, x1, y1], [x1, y1, x0, y1], [x0, y1, x0, y0]],
+                                       dtype=float))
 
     def add_zone(self, spec: ZoneSpec) -> Zone:
         zone = Zone(spec.name, spec.tag, spec.shape.geometry(), spec.shape)
@@ -168,29 +185,27 @@ class World:
         spec = obstacle_of(spec, name)
         shape, friction = spec.shape, spec.friction
         self.static_shapes.append(shape)
+        self._index = None
         for piece in shape.pymunk_shapes(self.space.static_body):
             self._static_shape(piece, "obstacle", name, friction)
         circle = shape.circle()
         if circle is not None:   # the ray casters intersect it exactly
             self._circles.append(circle)
-            self.static_polygons.append(shape.geometry(segments=256))
             return
         self._segments.append(shape.ray_segments())
         self._segments_array = None
-        self.static_polygons.append(shape.geometry())
 
     def add_bitmap(self, grid: OccupancyGrid) -> None:
         """Add a bitmap map: solid boxes for physics, boundary segments for ray casting."""
         self.bitmap = grid
+        self._index = None
         res, (ox, oy) = grid.resolution, grid.origin
-        rects = grid_rectangles(grid.cells)
-        for ix0, iy0, ix1, iy1 in rects.tolist():
+        for ix0, iy0, ix1, iy1 in grid.rectangles().tolist():
             x0, y0, x1, y1 = ox + ix0 * res, oy + iy0 * res, ox + ix1 * res, oy + iy1 * res
             verts = [(x0, y0), (x1, y0), (x1, y1), (x0, y1)]
             self._static_shape(pymunk.Poly(self.space.static_body, verts, radius=0.0), "map", "map")
         self._segments.append(grid_boundary_segments(grid))
         self._segments_array = None
-        self._bitmap_rects = rects
 
     def add_movable(self, spec: ObstacleSpec | dict[str, Any], name: str) -> Movable:
         """Add a pushable object: a dynamic body held by floor friction (pymunk's tank pattern)."""
@@ -255,6 +270,19 @@ class World:
         """``(M, 3)`` array of static circles ``cx, cy, r``."""
         return np.array(self._circles, dtype=float).reshape(-1, 3)
 
+    @property
+    def static_index(self) -> StaticIndex:
+        """The static obstacles and the bitmap's cells, indexed (rebuilt after one is added)."""
+        if self._index is None:
+            self._index = StaticIndex(self.static_shapes, self.bitmap)
+        return self._index
+
+    @property
+    def static_polygons(self) -> list[Polygon]:
+        """Each static obstacle's shapely geometry, in order (a circle as a 256-gon; the border
+        and the bitmap not included)."""
+        return self.static_index.geometries()
+
     @cached_property
     def obstacle_geometry(self):
         """Shapely union of every static obstacle, the bitmap's occupied cells included (the
@@ -264,38 +292,64 @@ class World:
     @cached_property
     def free_geometry(self):
         """Shapely geometry of the free space inside the world rectangle."""
-        return box(0.0, 0.0, *self.size).difference(self.obstacle_geometry)
+        return box(*self.bounds).difference(self.obstacle_geometry)
 
     def is_free(self, x: float, y: float, radius: float = 0.0) -> bool:
-        """True when a disk of ``radius`` at (x, y) lies inside the world and off static obstacles."""
-        w, h = self.size
-        if self.border and not (radius <= x <= w - radius and radius <= y <= h - radius):
+        """True when a disk of ``radius`` at (x, y) lies inside the world (with a border) and
+        off static obstacles."""
+        x0, y0, x1, y1 = self.bounds
+        if self.border and not (x0 + radius <= x <= x1 - radius and y0 + radius <= y <= y1 - radius):
             return False
-        geom = self.obstacle_geometry
-        if radius <= 0.0:
-            return not bool(shapely.intersects_xy(geom, x, y))
-        return not shapely.Point(x, y).buffer(radius, quad_segs=16).intersects(geom)
+        return not self.static_index.hits_disk(x, y, radius)
 
     def occupancy(self, resolution: float | None = None) -> OccupancyGrid:
-        """An occupancy grid of the static map (the bitmap itself when the world has one).
+        """An occupancy grid of the static map, cached per resolution.
 
-        Cells outside the world rectangle are absent; a cell is occupied when its centre
-        lies in an obstacle, or (bitmap) when the image marks it.
+        A bitmap world at the map's resolution (the default) gives the map's own grid, with
+        its origin and resolution: the map itself when it covers the world rectangle exactly
+        and there are no other static obstacles, else the map's cells over the world rectangle
+        (extended with free cells or cut to it, on the map's lattice) with the obstacles
+        added. Otherwise the grid starts at the world's origin and covers its rectangle; a
+        cell is occupied when its centre lies in (or on) an obstacle or a map cell.
         """
+        bitmap = self.bitmap
         if resolution is None:
-            resolution = self.bitmap.resolution if self.bitmap is not None else 0.05
+            resolution = bitmap.resolution if bitmap is not None else 0.05
         if resolution in self._occupancy:
             return self._occupancy[resolution]
-        w, h = self.size
-        nx, ny = int(math.ceil(w / resolution - 1e-9)), int(math.ceil(h / resolution - 1e-9))
-        xs = (np.arange(nx) + 0.5) * resolution
-        ys = (np.arange(ny) + 0.5) * resolution
-        gx, gy = np.meshgrid(xs, ys)
-        geom = self.obstacle_geometry
-        cells = shapely.intersects_xy(geom, gx, gy) if not geom.is_empty else np.zeros_like(gx, dtype=bool)
-        grid = OccupancyGrid(np.asarray(cells, dtype=bool), resolution, (0.0, 0.0))
+        if bitmap is not None and resolution == bitmap.resolution:
+            grid = self._map_lattice_occupancy(bitmap)
+        else:
+            x0, y0, x1, y1 = self.bounds
+            w, h = self.size
+            nx, ny = int(math.ceil(w / resolution - 1e-9)), int(math.ceil(h / resolution - 1e-9))
+            xs = x0 + (np.arange(nx) + 0.5) * resolution
+            ys = y0 + (np.arange(ny) + 0.5) * resolution
+            grid = OccupancyGrid(self.static_index.raster(xs, ys), resolution, (x0, y0))
         self._occupancy[resolution] = grid
         return grid
+
+    def _map_lattice_occupancy(self, bitmap: OccupancyGrid) -> OccupancyGrid:
+        """The bitmap's cells over the world rectangle, on the map's own lattice."""
+        res, (ox, oy) = bitmap.resolution, bitmap.origin
+        rows, cols = bitmap.shape
+        x0, y0, x1, y1 = self.bounds
+        # the cells the world rectangle overlaps (1e-9 of a cell: a world made of the map's
+        # extent gives back its cells exactly)
+        i0, i1 = math.floor((x0 - ox) / res + 1e-9), math.ceil((x1 - ox) / res - 1e-9)
+        j0, j1 = math.floor((y0 - oy) / res + 1e-9), math.ceil((y1 - oy) / res - 1e-9)
+        if (i0, i1, j0, j1) == (0, cols, 0, rows) and not self.static_shapes:
+            return bitmap
+        cells = np.zeros((max(j1 - j0, 0), max(i1 - i0, 0)), dtype=bool)
+        a0, a1, b0, b1 = max(i0, 0), min(i1, cols), max(j0, 0), min(j1, rows)
+        if a1 > a0 and b1 > b0:
+            cells[b0 - j0:b1 - j0, a0 - i0:a1 - i0] = bitmap.cells[b0:b1, a0:a1]
+        origin = (ox + i0 * res, oy + j0 * res) if (i0, j0) != (0, 0) else (ox, oy)
+        if self.static_shapes:
+            xs = origin[0] + (np.arange(cells.shape[1]) + 0.5) * res
+            ys = origin[1] + (np.arange(cells.shape[0]) + 0.5) * res
+            cells |= self.static_index.raster(xs, ys, cells=False)
+        return OccupancyGrid(cells, res, origin)
 
     def zones_at(self, x: float, y: float) -> list[str]:
         return [z.name for z in self.zones if z.contains(x, y)]

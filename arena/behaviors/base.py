@@ -58,7 +58,7 @@ class MotionView:
         agent_names: the agents' names (``slot`` order).
         agent_robot: ``(A,)`` the robot index of each agent that is a robot, else -1.
         segments: ``(S, 4)`` the static map's segments; ``circles``: ``(C, 3)`` its circles.
-        world_size: ``(w, h)`` [m].
+        world_size: ``(w, h)`` [m]; world_origin: its lower-left corner.
     """
 
     t: float
@@ -76,6 +76,7 @@ class MotionView:
     segments: np.ndarray
     circles: np.ndarray
     world_size: tuple[float, float]
+    world_origin: tuple[float, float] = (0.0, 0.0)
 
     def position_of(self, name: str) -> tuple[float, float] | None:
         """The centre of the robot or agent called ``name`` (robots first), or None."""

@@ -163,7 +163,8 @@ class Movers:
         world = self.world
         return MotionView(t, self.dt, agents[:, 0:2], agents[:, 2:4], self.radii, robots[:, 0:2], robots[:, 3:5],
                           robots[:, 2], self.robot_radii, self._robot_names, self._agent_names,
-                          self.agent_robot, world.static_segments, world.static_circles, world.size)
+                          self.agent_robot, world.static_segments, world.static_circles, world.size,
+                          world.origin)
 
     # one step -------------------------------------------------------------------------------
     def step(self, steps: int, t: float) -> None:

@@ -44,8 +44,8 @@ class Wander(Behavior):
             x0, y0, x1, y1 = self.region
         else:
             r = self.agent.radius
-            w, h = view.world_size
-            x0, y0, x1, y1 = r, r, max(r, w - r), max(r, h - r)
+            (w, h), (ox, oy) = view.world_size, view.world_origin
+            x0, y0, x1, y1 = ox + r, oy + r, ox + max(r, w - r), oy + max(r, h - r)
         return (float(self.rng.uniform(x0, x1)), float(self.rng.uniform(y0, y1)))
 
     def decide(self, view: MotionView) -> tuple[float, float]:

@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import argparse
 import sys
-from typing import Sequence
+import warnings
+from typing import Any, Sequence
 
-from ..errors import ArenaError, ConfigError
+from ..errors import ArenaError, ConfigError, ConfigWarning
 from . import batch, bench, gallery, report, run, view  # noqa: F401  (they register their commands)
 from .registry import add_commands
 
@@ -22,6 +23,22 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``arena`` with ``argv``; bad input is exit code 2, a failed run 1 (see :mod:`arena.cli`)."""
     args = build_parser().parse_args(argv)
+    with warnings.catch_warnings():
+        warnings.showwarning = _show_warning(warnings.showwarning)
+        return _run(args)
+
+
+def _show_warning(default: Any) -> Any:
+    """Print a :class:`~arena.errors.ConfigWarning` as the errors are printed, one line."""
+    def show(message, category, filename, lineno, file=None, line=None):
+        if issubclass(category, ConfigWarning):
+            print(f"arena: warning: {message}", file=sys.stderr)
+        else:
+            default(message, category, filename, lineno, file, line)
+    return show
+
+
+def _run(args: argparse.Namespace) -> int:
     try:
         return int(args.command.run(args) or 0)
     except ConfigError as exc:

@@ -32,16 +32,17 @@ __all__ = ["check_placement", "check_sections", "check_behaviors"]
 
 
 def check_placement(world: WorldSpec, robots: Sequence[RobotSpec]) -> None:
-    """Every robot inside the world, clear of obstacles and the border, and of the robots before it."""
-    w, h = world.size
+    """Every robot inside the world rectangle (on its edge too when there is no border),
+    clear of obstacles and the border, and of the robots before it."""
+    x0, y0, x1, y1 = world.bounds
     placed: list[tuple[str, float, float, float]] = []
     moving = [(o.name, o.shape.circle() or o.shape.geometry()) for o in world.moving_obstacles]
     for robot in robots:
         x, y, _ = robot.pose
         radius = robot.model.shape.bounding_radius
         where = robot.source.child("pose")
-        if not (0.0 <= x <= w and 0.0 <= y <= h):
-            raise where.error(f"robot {robot.name!r} is outside the world (size {w:g} x {h:g})", [x, y])
+        if not (x0 <= x <= x1 and y0 <= y <= y1):
+            raise where.error(f"robot {robot.name!r} is outside the world ({_extent(world)})", [x, y])
         if not world.is_free(x, y, radius):
             raise where.error(f"robot {robot.name!r} (radius {radius:g}) overlaps an obstacle or the border", [x, y])
         for name, ox, oy, r in placed:
@@ -53,6 +54,15 @@ def check_placement(world: WorldSpec, robots: Sequence[RobotSpec]) -> None:
             if gap < radius:
                 raise where.error(f"robot {robot.name!r} overlaps the moving obstacle {name!r} where it starts", [x, y])
         placed.append((robot.name, x, y, radius))
+
+
+def _extent(world: WorldSpec) -> str:
+    """The world rectangle in words: its size, and where it lies unless at the origin."""
+    (w, h), (x0, y0) = world.size, world.origin
+    text = f"size {w:g} x {h:g}"
+    if (x0, y0) != (0.0, 0.0):
+        text += f" from ({x0:g}, {y0:g}) to ({x0 + w:g}, {y0 + h:g})"
+    return text
 
 
 def check_sections(sections: Mapping[str, Any], scenario: Any) -> None:

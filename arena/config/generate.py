@@ -189,9 +189,9 @@ def place_obstacles(world: Any, robots: Sequence[Any], seed: int) -> list[Any]:
     stream = np.random.SeedSequence(gen.seed) if gen.seed is not None else np.random.SeedSequence(
         seed, spawn_key=(GENERATE_STREAM,))
     rng = np.random.default_rng(stream)
-    w, h = world.size
-    x0, y0, x1, y1 = gen.region if gen.region is not None else (0.0, 0.0, w, h)
-    inside = box(max(x0, 0.0), max(y0, 0.0), min(x1, w), min(y1, h))
+    wx0, wy0, wx1, wy1 = world.bounds
+    x0, y0, x1, y1 = gen.region if gen.region is not None else (wx0, wy0, wx1, wy1)
+    inside = box(max(x0, wx0), max(y0, wy0), min(x1, wx1), min(y1, wy1))
     shapely.prepare(inside)
     blocked = _keep_out(world, robots, gen.clearance)
     shapely.prepare(blocked)

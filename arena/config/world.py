@@ -1,9 +1,13 @@
-"""The world as a file describes it: size, border, bitmap map, obstacles and zones.
+"""The world as a file describes it: its rectangle, border, bitmap map, obstacles and zones.
 
-Obstacles and zones are a registered shape (:data:`~arena.config.registry.SHAPES`) plus
-their own keys; a bitmap map is read when the scenario is loaded, so the free space is known
-then (:attr:`WorldSpec.obstacle_geometry`) and robots are placed in it before anything runs.
-:class:`arena.world.World` is built from a :class:`WorldSpec`.
+The world is the rectangle ``origin`` (its lower-left corner, (0, 0) unless given) to
+``origin + size``; with a bitmap map and no ``size``, the map's own extent (a ROS map keeps
+its coordinates: tb3_sandbox spans (-10, -10) to (10, 10)). Obstacles and zones are a
+registered shape (:data:`~arena.config.registry.SHAPES`) plus their own keys; a bitmap map is
+read when the scenario is loaded, so the free space is known then (:meth:`WorldSpec.is_free`,
+through an index of the static map: :class:`~arena.config.placement.StaticIndex`) and robots
+are placed in it before anything runs. :class:`arena.world.World` is built from a
+:class:`WorldSpec`.
 
 >>> spec = world_schema().check({"size": [4, 3], "obstacles": [
 ...     {"type": "rect", "center": [2, 1.5], "size": [1, 1], "movable": True}]}, Ctx())
@@ -11,6 +15,8 @@ then (:attr:`WorldSpec.obstacle_geometry`) and robots are placed in it before an
 ('object0', True, True)
 >>> spec.obstacles[0].to_dict()
 {'type': 'rect', 'center': [2.0, 1.5], 'size': [1.0, 1.0], 'heading_deg': 0.0, 'name': 'object0', 'movable': True}
+>>> world_schema().check({"origin": [-2, -1.5], "size": [4, 3]}, Ctx()).bounds
+(-2.0, -1.5, 2.0, 1.5)
 """
 
 from __future__ import annotations
@@ -24,11 +30,12 @@ from typing import Any
 import shapely
 from shapely.geometry import Polygon, box
 
-from ..grid import OccupancyGrid, grid_rectangles
+from ..grid import OccupancyGrid
 from .defaults import DEFAULTS
 from .behavior import BehaviorSpec, behavior_schema
 from .generate import GENERATE_SCHEMA, GenerateSpec, place_obstacles
 from .maps import MAP_SCHEMA, load_bitmap_map
+from .placement import StaticIndex, static_geometry
 from .registry import SHAPES
 from .schema import Bool, Ctx, Either, Field, FilePath, ListOf, Mapping, Number, Str, Typed, Vec
 from .specs import Build, Source, dump, frozen, spec_dict
@@ -163,7 +170,7 @@ class MapSpec:
 
 @dataclass(frozen=True)
 class WorldSpec:
-    """The world: its size, border, bitmap map, obstacles and zones."""
+    """The world: its rectangle (``origin``, ``size``), border, bitmap map, obstacles and zones."""
 
     size: tuple[float, float]
     border: bool = DEFAULTS["border"]
@@ -175,6 +182,7 @@ class WorldSpec:
     description: str | None = None
     generate: GenerateSpec | None = None
     source: Source = field(default_factory=Source, compare=False)
+    origin: tuple[float, float] = (0.0, 0.0)
 
     @classmethod
     def build(cls, checked: dict, source: Source) -> "WorldSpec":
@@ -188,10 +196,15 @@ class WorldSpec:
             movables += o.movable
             movers += o.moving
             obstacles.append(o)
-        return cls(size=tuple(checked["size"]), border=checked["border"], border_thickness=checked["border_thickness"],
-                   map=checked["map"], obstacles=tuple(obstacles), zones=tuple(checked["zones"]),
-                   name=checked["name"], description=checked["description"], generate=checked["generate"],
-                   source=source)
+        size, origin = checked["size"], checked["origin"]
+        if size is None:   # the map's extent (checked: there is a map, and no origin alone)
+            grid = checked["map"].grid
+            rows, cols = grid.shape
+            size, origin = (cols * grid.resolution, rows * grid.resolution), grid.origin
+        return cls(size=tuple(size), origin=tuple(origin or (0.0, 0.0)), border=checked["border"],
+                   border_thickness=checked["border_thickness"], map=checked["map"], obstacles=tuple(obstacles),
+                   zones=tuple(checked["zones"]), name=checked["name"], description=checked["description"],
+                   generate=checked["generate"], source=source)
 
     def generated(self, robots: Any, seed: int) -> tuple["WorldSpec", int]:
         """This world with the obstacles of its ``generate:`` section drawn from ``seed``
@@ -205,7 +218,16 @@ class WorldSpec:
         return replace(self, obstacles=self.obstacles + added, generate=None), len(shapes)
 
     def to_dict(self) -> dict[str, Any]:
-        return spec_dict(self, world_schema())
+        out = spec_dict(self, world_schema())
+        if self.origin == (0.0, 0.0):   # the default: written only where it says something
+            out.pop("origin", None)
+        return out
+
+    @property
+    def bounds(self) -> tuple[float, float, float, float]:
+        """The world rectangle ``(x0, y0, x1, y1)``: ``origin`` to ``origin + size``."""
+        (x0, y0), (w, h) = self.origin, self.size
+        return (x0, y0, x0 + w, y0 + h)
 
     @property
     def static_obstacles(self) -> list[ObstacleSpec]:
@@ -223,23 +245,32 @@ class WorldSpec:
     @staticmethod
     def static_geometry(obstacle: ObstacleSpec) -> Polygon:
         """A static obstacle's shapely geometry for the free space (a circle as a 256-gon)."""
-        return obstacle.shape.geometry(segments=256) if obstacle.shape.circle() is not None else obstacle.shape.geometry()
+        return static_geometry(obstacle.shape)
+
+    @cached_property
+    def static_index(self) -> StaticIndex:
+        """The static obstacles and the bitmap's cells, indexed for placement checks."""
+        return StaticIndex([o.shape for o in self.static_obstacles], self.map.grid if self.map is not None else None)
 
     @cached_property
     def obstacle_geometry(self) -> Any:
-        """Shapely union of every static obstacle, the bitmap's occupied cells included."""
-        return obstacle_union([self.static_geometry(o) for o in self.static_obstacles],
-                              self.map.grid if self.map is not None else None)
+        """Shapely union of every static obstacle, the bitmap's occupied cells included (made
+        when asked: placement checks use :attr:`static_index`, which merges nothing)."""
+        index = self.static_index
+        return obstacle_union(index.geometries(), index.grid)
 
     def is_free(self, x: float, y: float, radius: float = 0.0) -> bool:
-        """True when a disk of ``radius`` at (x, y) lies inside the world and off static obstacles."""
-        w, h = self.size
-        if self.border and not (radius <= x <= w - radius and radius <= y <= h - radius):
-            return False
-        geom = self.obstacle_geometry
-        if radius <= 0.0:
-            return not bool(shapely.intersects_xy(geom, x, y))
-        return not shapely.Point(x, y).buffer(radius, quad_segs=16).intersects(geom)
+        """True when a disk of ``radius`` at (x, y) lies inside the world (with a border) and
+        off static obstacles."""
+        return _is_free(self.bounds, self.border, self.static_index, x, y, radius)
+
+
+def _is_free(bounds: tuple[float, float, float, float], border: bool, index: StaticIndex,
+             x: float, y: float, radius: float) -> bool:
+    x0, y0, x1, y1 = bounds
+    if border and not (x0 + radius <= x <= x1 - radius and y0 + radius <= y <= y1 - radius):
+        return False
+    return not index.hits_disk(x, y, radius)
 
 
 def obstacle_union(polygons: list[Polygon], grid: OccupancyGrid | None) -> Any:
@@ -247,9 +278,20 @@ def obstacle_union(polygons: list[Polygon], grid: OccupancyGrid | None) -> Any:
     parts = list(polygons)
     if grid is not None:
         res, (ox, oy) = grid.resolution, grid.origin
-        parts.extend(box(ox + a * res, oy + b * res, ox + c * res, oy + d * res)
-                     for a, b, c, d in grid_rectangles(grid.cells).tolist())
+        r = grid.rectangles()
+        parts.extend(shapely.box(ox + r[:, 0] * res, oy + r[:, 1] * res, ox + r[:, 2] * res, oy + r[:, 3] * res))
     return shapely.union_all(parts) if parts else Polygon()
+
+
+def _check_extent(out: dict, ctx: Ctx) -> None:
+    """``size`` is needed unless a map gives it; ``origin`` goes with ``size``."""
+    if out["size"] is not None:
+        return
+    if out["map"] is None:
+        raise ctx.error("missing required key 'size' ([w, h] m; it may be left out only when a map gives it)")
+    if out["origin"] is not None:
+        raise ctx.child("origin", {}).error("origin needs size: give both, or neither to take the map's extent",
+                                            list(out["origin"]))
 
 
 def world_schema() -> Build:
@@ -257,7 +299,9 @@ def world_schema() -> Build:
     return Build(Mapping({
         "name": Field(Str(), None),
         "description": Field(Str(), None),
-        "size": Field(Vec(2, Number(gt=0)), doc="[w, h] m; lower-left corner at (0, 0)"),
+        "size": Field(Vec(2, Number(gt=0)), None, "[w, h] m (default with a map: the map's extent)"),
+        "origin": Field(Vec(2), None, "[x, y] m of the lower-left corner (default (0, 0), or the map's origin "
+                                      "when size is left out)"),
         "border": Field(Bool(), DEFAULTS["border"]),
         "border_thickness": Field(Number(gt=0), DEFAULTS["border_thickness"]),
         "map": Field(Build(Either((FilePath(), MAP_SCHEMA), "a path to a ROS map YAML or an inline map"),
@@ -265,4 +309,4 @@ def world_schema() -> Build:
         "obstacles": Field(ListOf(Build(ShapeOf(OBSTACLE_FIELDS, "obstacle type"), ObstacleSpec.build)), []),
         "zones": Field(ListOf(Build(ShapeOf(ZONE_FIELDS, "zone type"), ZoneSpec.build)), []),
         "generate": Field(GENERATE_SCHEMA, None, "obstacles drawn from the run's seed (arena.config.generate)"),
-    }, name="world"), WorldSpec.build)
+    }, name="world", check_extra=_check_extent), WorldSpec.build)

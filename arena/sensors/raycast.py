@@ -1207,7 +1207,7 @@ class RayCaster:
 
 def _static_key(world: "World") -> tuple[int, int]:
     """Changes when static geometry is added (cheap: called for every frame)."""
-    return (world.static_segments.shape[0], len(world.static_polygons))
+    return (world.static_segments.shape[0], len(world.static_shapes))
 
 
 def raycaster(world: "World") -> RayCaster:
