@@ -64,7 +64,8 @@ class RobotInfo:
     mappings of their validated keys, ``type`` among them (``robot.drive["wheel_radius"]``,
     angles in radians); ``rng`` is the controller's own seeded
     random generator. ``world_map`` is the world's occupancy grid: only planners that the
-    book gives the map (wave-front) should use it. ``period`` [s] is the time between two
+    book gives the map (wave-front) should use it; ``world_size`` and ``world_bounds``
+    (``x0, y0, x1, y1``) are the world rectangle. ``period`` [s] is the time between two
     calls of the controller's ``step`` (its rate rounded to whole physics steps of ``dt``).
     """
 
@@ -78,6 +79,7 @@ class RobotInfo:
     start: Pose
     world_map: Any = None
     world_size: tuple[float, float] | None = None
+    world_bounds: tuple[float, float, float, float] | None = None
     period: float | None = None
     #: every goal of the robot, in the order it reaches them (``goal`` is the first; the
     #: observation's ``obs.goal`` is the current one)

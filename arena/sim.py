@@ -162,8 +162,8 @@ class Simulation:
         info = RobotInfo(
             name=robot.name, drive=robot.model.drive, sensors=robot.sensor_specs(),
             goal=robot.goal, rng=controller.rng, radius=robot.radius, dt=self.dt, start=robot.start,
-            world_map=self.world.occupancy, world_size=self.world.size, period=robot.controller_period * self.dt,
-            goals=robot.goals)
+            world_map=self.world.occupancy, world_size=self.world.size, world_bounds=self.world.bounds,
+            period=robot.controller_period * self.dt, goals=robot.goals)
         robot.controller = controller
         if not isinstance(controller, FunctionController):
             controller.reset(info)

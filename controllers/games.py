@@ -261,7 +261,8 @@ class Sweeper(arena.Controller):
     def reset(self, robot: arena.RobotInfo) -> None:
         self.pose_name = robot.sensor_of_type("pose")
         self.home = _home(self.home_param, self.homes, robot, "Sweeper")
-        middle = robot.world_size[0] / 2 if robot.world_size else self.home[0] + 1.0
+        bounds = robot.world_bounds
+        middle = (bounds[0] + bounds[2]) / 2 if bounds else self.home[0] + 1.0
         far_x = self.home[0] + math.copysign(self.depth, middle - self.home[0])
         self.plan = []
         for y in self.lanes:

@@ -42,11 +42,13 @@ class Camera:
         self.center = (float(center[0]), float(center[1]))
 
     @classmethod
-    def fit(cls, world_size: tuple[float, float], width: int, height: int, margin: float = 12.0) -> "Camera":
-        """A camera showing the whole world rectangle with ``margin`` pixels around it."""
+    def fit(cls, world_size: tuple[float, float], width: int, height: int, margin: float = 12.0,
+            origin: tuple[float, float] = (0.0, 0.0)) -> "Camera":
+        """A camera showing the whole world rectangle (``world_size`` from its lower-left
+        corner ``origin``) with ``margin`` pixels around it."""
         w, h = float(world_size[0]), float(world_size[1])
         scale = min((width - 2 * margin) / max(w, 1e-9), (height - 2 * margin) / max(h, 1e-9))
-        return cls(width, height, max(scale, cls.MIN_SCALE), (w / 2, h / 2))
+        return cls(width, height, max(scale, cls.MIN_SCALE), (origin[0] + w / 2, origin[1] + h / 2))
 
     def key(self) -> tuple:
         """Hashable state: a cached drawing is valid while the key is unchanged."""

@@ -110,8 +110,8 @@ class Scene:
     def draw_static(self, canvas: Canvas) -> None:
         """The world rectangle, bitmap cells and static obstacles (unchanged during a run)."""
         world = self.sim.world
-        w, h = world.size
-        rect = np.array([[0, 0], [w, 0], [w, h], [0, h]], dtype=float)
+        x0, y0, x1, y1 = world.bounds
+        rect = np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]], dtype=float)
         canvas.polygon(rect, fill="free")
         if not self.layers.map:
             return

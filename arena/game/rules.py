@@ -118,8 +118,8 @@ class Game:
         zones = {z.name: z for z in world.zones}
         self.arena: Zone | None = zones[spec.arena] if spec.arena else None
         if self.arena is None and not world.border:   # the world rectangle bounds play
-            w, h = world.size
-            bounds = Rect((w / 2, h / 2), (w, h))
+            (w, h), (x0, y0) = world.size, world.origin
+            bounds = Rect((x0 + w / 2, y0 + h / 2), (w, h))
             self.arena = Zone("arena", None, bounds.geometry(), bounds)
         tracked = {t.zone for t in spec.triggers}
         tracked |= {e.zone for e in spec.end if e.zone is not None}

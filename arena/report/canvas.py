@@ -47,12 +47,13 @@ def _pyplot():
     return plt
 
 
-def figure(world_size: tuple[float, float], inches: float = 8.0):
-    """A figure and axes sized for a world of ``world_size`` metres (its long side ``inches``)."""
+def figure(world_size: tuple[float, float], inches: float = 8.0, origin: tuple[float, float] = (0.0, 0.0)):
+    """A figure and axes sized for a world of ``world_size`` metres (its long side ``inches``)
+    whose lower-left corner is ``origin``."""
     w, h = world_size
     scale = inches / max(w, h)
     fig, ax = _pyplot().subplots(figsize=(max(3.0, w * scale) + 0.5, max(3.0, h * scale) + 0.5))
-    frame(ax, world_size)
+    frame(ax, world_size, origin)
     return fig, ax
 
 
@@ -71,12 +72,13 @@ def save_figure(fig: Any, path: Path, formats: Sequence[str] | None = ("png", "s
     return targets
 
 
-def frame(ax: Any, world_size: tuple[float, float]) -> None:
-    """Metres on both axes, equal aspect, the world rectangle and a small margin in view."""
-    w, h = world_size
+def frame(ax: Any, world_size: tuple[float, float], origin: tuple[float, float] = (0.0, 0.0)) -> None:
+    """Metres on both axes, equal aspect, the world rectangle (``world_size`` from its
+    lower-left corner ``origin``) and a small margin in view."""
+    (w, h), (x0, y0) = world_size, origin
     pad = 0.02 * max(w, h)
-    ax.set_xlim(-pad, w + pad)
-    ax.set_ylim(-pad, h + pad)
+    ax.set_xlim(x0 - pad, x0 + w + pad)
+    ax.set_ylim(y0 - pad, y0 + h + pad)
     ax.set_aspect("equal")
 
 

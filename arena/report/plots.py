@@ -119,7 +119,7 @@ def plot_trajectories(out_dir: Path, rows: Sequence[dict], path: Path, manifest:
     for ax, name in zip(axes, names):
         sim = sims[name]
         Scene(sim, WORLD_LAYERS).draw(MatplotlibCanvas(ax))
-        frame(ax, sim.world.size)
+        frame(ax, sim.world.size, sim.world.origin)
         for row in rows:
             if row["scenario"] != name or not row.get("trajectory_file"):
                 continue

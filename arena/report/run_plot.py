@@ -71,14 +71,15 @@ def plot_run(result: RunResult | Simulation, ax: Any = None, *, sim: Simulation 
     from matplotlib.lines import Line2D
     from matplotlib.patches import Circle, Patch
     world_size = sim.world.size if sim is not None else _extent(result)
+    origin = sim.world.origin if sim is not None else (0.0, 0.0)
     if ax is None:
-        _, ax = figure(world_size)
+        _, ax = figure(world_size, origin=origin)
     colors = _colors(result, sim)
     handles: list[Any] = []
     if sim is not None:
         Scene(sim, RUN_LAYERS).draw(MatplotlibCanvas(ax))
         handles += _world_handles(sim, Patch)
-    frame(ax, world_size)
+    frame(ax, world_size, origin)
     z = 50.0   # tracks and marks above the scene's patches
     robot_handles = []
     for name, robot in result.robots.items():
@@ -128,7 +129,7 @@ def save_run_plot(sim: Simulation, result: RunResult, path: str | Path, *, refer
                   reference_robot: str | None = None, title: str | None = None, dpi: int = 150) -> Path:
     """Write :func:`plot_run`'s picture to ``path`` (``.png``, ``.svg`` or ``.pdf``)."""
     plt = _pyplot()
-    fig, ax = figure(sim.world.size, inches=6.5)
+    fig, ax = figure(sim.world.size, inches=6.5, origin=sim.world.origin)
     plot_run(result, ax, sim=sim, reference=reference, reference_robot=reference_robot, title=title)
     path = save_figure(fig, Path(path), formats=None, dpi=dpi)[0]
     plt.close(fig)

@@ -43,7 +43,7 @@ class Renderer:
                  layers: Layers | None = None, selected: str | None = None, camera: Camera | None = None) -> None:
         self.pg = pygame_module()
         self.scene = Scene(sim, layers, selected)
-        self.camera = camera or Camera.fit(sim.world.size, *size)
+        self.camera = camera or Camera.fit(sim.world.size, *size, origin=sim.world.origin)
         self.surface = self.pg.Surface(size, 0, 32)
         self.cache: dict = {}
         self._static = None
@@ -110,8 +110,8 @@ class Renderer:
 
     def _grid_span(self) -> tuple[float, float, float, float]:
         x0, y0, x1, y1 = self.camera.visible_rect()
-        w, h = self.scene.sim.world.size
-        return max(x0, 0.0), max(y0, 0.0), min(x1, w), min(y1, h)
+        wx0, wy0, wx1, wy1 = self.scene.sim.world.bounds
+        return max(x0, wx0), max(y0, wy0), min(x1, wx1), min(y1, wy1)
 
     def _grid_lines(self, canvas: PygameCanvas) -> None:
         """Lines every round number of metres over the world (translucent, under everything)."""
