@@ -27,6 +27,7 @@ from typing import Any, Iterator, Sequence
 
 import numpy as np
 
+from .geometry import wrap_angle
 from .sensors.base import Sensor
 
 __all__ = ["Trajectory", "SensorLog", "SensorRecords", "RobotResult", "RunResult"]
@@ -421,12 +422,15 @@ class RunResult:
                     writer.writerow([name, *(repr(float(v)) for v in row[:4])])
 
     def summary_rows(self) -> list[tuple[str, ...]]:
+        """One row per robot for the run summary: status, time to goal, path length, collisions
+        and final pose, its heading wrapped to (-180°, 180°] (``final_pose`` keeps the heading
+        as integrated, turns included)."""
         rows = []
         for name, r in self.robots.items():
             ttg = "-" if r.time_to_goal is None else f"{r.time_to_goal:.2f}"
             rows.append((name, r.status, ttg, f"{r.path_length:.2f}", str(r.collisions),
                          "({:.2f}, {:.2f}, {:.0f}°)".format(r.final_pose[0], r.final_pose[1],
-                                                            math.degrees(r.final_pose[2]))))
+                                                            math.degrees(wrap_angle(r.final_pose[2])))))
         return rows
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -49,6 +50,33 @@ def test_run_max_time_and_set(scenario, capsys, tmp_path):
     x, y, th = data["robots"]["r1"]["final_pose"]
     assert x == pytest.approx(2.0, abs=1e-6) and y == pytest.approx(2.0 + 0.2 * 0.5, abs=0.01)
 
+
+
+def test_set_a_robot_model_to_a_file_as_the_scenario_would(scenario, write_yaml, diff_model, tmp_path, capsys):
+    """``--set robots[0].model=models/m.yaml`` reads the file, relative to the scenario as the
+    same path written in it would be (McGough's exercises swap robots this way)."""
+    write_yaml("models/m.yaml", diff_model(max_wheel_speed=4.0))
+    out = tmp_path / "res.json"
+    assert main(["run", str(scenario), "--max-time", "1", "--set", "robots[0].model=models/m.yaml",
+                 "--set", "robots[0].controller.params.v=1.0", "--out", str(out)]) == 0
+    x = json.loads(out.read_text())["robots"]["r1"]["final_pose"][0]
+    assert x == pytest.approx(1.0 + 4.0 * 0.05, abs=0.02)     # capped by the file's wheel speed
+    assert main(["run", str(scenario), "--max-time", "1", "--set", "robots[0].model=models/none.yaml"]) == 2
+    assert "models/none.yaml" in capsys.readouterr().err
+
+
+def test_the_summary_wraps_headings(write_yaml, diff_model, tmp_path, capsys):
+    """A robot that spins 2.6 turns ends at 2.6 * 360° = 936°: printed as -144°, kept whole in JSON."""
+    doc = {"max_time": 2.0, "world": {"size": [4, 3]},
+           "robots": [{"name": "r1", "pose": [2, 1.5, 0], "model": diff_model(),
+                       "controller": {"class": "controllers.basic_motion:Constant",
+                                      "params": {"omega": 2.6 * math.pi}}}]}
+    out = tmp_path / "spin.json"
+    assert main(["run", str(write_yaml("spin.yaml", doc)), "--out", str(out)]) == 0
+    theta = json.loads(out.read_text())["robots"]["r1"]["final_pose"][2]
+    assert theta > 2 * math.pi
+    wrapped = math.degrees(math.atan2(math.sin(theta), math.cos(theta)))
+    assert -180 < wrapped < 0 and f"{wrapped:.0f}°)" in capsys.readouterr().out
 
 def test_run_exits_1_when_a_controller_raised(raising, capsys):
     assert main(["run", str(raising)]) == 1

@@ -1,7 +1,8 @@
 """Scenario files: schema, includes, ``--set`` overrides, and the typed scenario they give.
 
 The pipeline: read the YAML with line numbers → resolve includes (``world:`` and ``model:``
-given as paths, relative to the file naming them) → apply ``--set`` overrides → validate
+given as paths, relative to the file naming them) → apply ``--set`` overrides (a path they set, such
+as ``robots[0].model=robots/r.yaml``, is read as it would be in the file) → validate
 against the schema composed from what is registered (drives, sensors, shapes, and the
 sections services add, such as ``game:``), which builds the typed specs as it goes (defaults
 filled, ``_deg`` → radians) → check the scenario as a whole (:mod:`.checks`: robots placed in
@@ -289,6 +290,8 @@ def _finish(doc: Any, file: str | None, overrides: dict[str, Any] | None) -> Sce
         if exc.file is not None:
             raise
         raise ConfigError(exc.message, file=file, key=exc.key, line=exc.line, found=exc.found) from None
+    if overrides:   # an override may name a file (``robots[0].model=robots/r.yaml``): read it as the
+        doc = resolve_includes(doc)   # same path in the scenario would be (relative to the scenario)
     spec: ScenarioSpec = scenario_schema().check(doc, Ctx(file=file))
     robots, names = [], {}
     for i, robot in enumerate(spec.robots):
