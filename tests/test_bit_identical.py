@@ -296,7 +296,7 @@ GOLDEN_FILES: dict[str, tuple[str, str]] = {
     'worlds/drives/fws_six_step.yaml': ('59352bc88fba', 'f2a4ea80307c9a3d'),
     'worlds/drives/fws_spin.yaml': ('de34f072d853', '0a06e1c13213a89b'),
     'worlds/drives/mecanum_square.yaml': ('2dfbe8ab37d6', 'acdf8b804c90b900'),
-    'worlds/games/pucks.yaml': ('ad1a67d6e33c', 'ffc475d9be6bd59f'),
+    'worlds/games/pucks.yaml': ('1cb317f6f8aa', 'ffc475d9be6bd59f'),
     'worlds/games/race.yaml': ('8a89df819b76', 'ded162d8e357dc47'),
     'worlds/games/sumo.yaml': ('283feacd37a7', 'b5d00370eec9d248'),
     'worlds/nav/maze.yaml': ('5e7ebfeaf4c5', '36b67fbad87e354d'),
