@@ -1,8 +1,8 @@
 """arena: a 2D robot simulator and arena game engine (McGough, *Robotics*, Release 1.4).
 
 This module is the package's face: it hands on the public API and imports the built-in
-plugins and the game, so that their registrations (drives, sensors, shapes, the ``game:``
-section) are in place before any scenario is read.
+plugins, the game and the randomize section, so that their registrations (drives, sensors,
+shapes, the ``game:`` and ``randomize:`` sections) are in place before any scenario is read.
 
 >>> import arena
 >>> arena.Twist(0.3).v
@@ -12,6 +12,7 @@ section) are in place before any scenario is read.
 from __future__ import annotations
 
 from . import behaviors, drives, game, sensors, shapes  # noqa: F401  (they register themselves)
+from .config import randomize  # noqa: F401  (registers the randomize: section)
 from .controller import Controller, Done, Observation, RobotInfo, Twist, Wheels, load_controller
 from .drives import AckermannCommand, DDDCommand, FWSCommand, MecanumWheels
 from .errors import ArenaError, ConfigError, ControllerError

@@ -54,10 +54,15 @@ class Simulation:
     def __init__(self, scenario: ScenarioSpec | dict[str, Any], seed: int | None = None) -> None:
         if not isinstance(scenario, ScenarioSpec):   # a mapping in the form of the files
             scenario = scenario_from_dict(scenario)
+        self.seed = int(scenario.seed if seed is None else seed)
+        for name, section in scenario.sections.items():
+            # a section may draw the scenario for the seed (randomize:) before anything is built
+            prepare = getattr(SECTIONS.get(name), "prepare", None)
+            if prepare is not None:
+                scenario = prepare(section, scenario, self.seed)
         self.scenario = scenario
         self.file: str | None = scenario.source.file
         self.name: str = scenario.name
-        self.seed = int(scenario.seed if seed is None else seed)
         self.dt: float = scenario.dt
         self.max_time: float = scenario.max_time
         self.goal_tolerance: float = scenario.goal_tolerance

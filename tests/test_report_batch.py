@@ -88,11 +88,15 @@ seeds: [1, 2]
     assert len(table) == 2 * 2 * 2          # scenario x controller x max_time
     rows = read_results(out)
     s = [x for x in summarize(rows) if x["scenario"] == "w1" and x["controller"] == "pid"][0]
-    assert s["reached"] == 2 and f"| w1 | pid | 1 | {s['params']['max_time']} | 2 | 100 %" in text
+    # GotoPID has no noise and the scenarios no randomize: the two seeds repeat one run, and the
+    # report says so instead of giving a Wilson interval over two copies
+    assert s["reached"] == 2 and s["identical"]
+    assert f"| w1 | pid | 1 | {s['params']['max_time']} | 2 (identical) | 100 % (one run) |" in text
     # the group table pools both worlds and both max_time values: 8 runs per controller
     pid = [x for x in summarize(rows, by_group=True) if x["controller"] == "pid"][0]
     assert (pid["scenario"], pid["runs"]) == ("fam", 8)
-    assert "## Per group of scenarios" in text and f"| fam | pid | 8 | {100 * pid['success']:.0f} % [" in text
+    assert "## Per group of scenarios" in text and \
+        f"| fam | pid | 8 (identical seeds: 4 runs) | {100 * pid['success']:.0f} % (4 runs) |" in text
     for png in ("trajectories.png", "success.png", "path_length_vs_teeth.png", "time_to_goal_vs_max_time.png"):
         assert (out / png).stat().st_size > 5000, png
         assert f"]({png})" in text
@@ -101,7 +105,7 @@ seeds: [1, 2]
     pub = tmp_path / "pub"
     proc = subprocess.run([sys.executable, "-m", "arena.cli", "report", str(out), "--no-plots", "--to", str(pub)],
                           capture_output=True, text=True, timeout=120)
-    assert proc.returncode == 0 and "sweep-demo: 16 runs" in proc.stdout and "100 % [" in proc.stdout
+    assert proc.returncode == 0 and "sweep-demo: 16 runs" in proc.stdout and "100 % (one run)" in proc.stdout
     assert sorted(p.name for p in pub.iterdir()) == ["report.md", "summary.csv", "summary.tex", "summary_groups.csv",
                                                      "summary_groups.tex"]
     assert table[0] in (pub / "report.md").read_text()

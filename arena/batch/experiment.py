@@ -215,6 +215,8 @@ def _build(doc: dict, where: str, default_name: str) -> Experiment:
     ctx = Ctx(file=where)     # a path, or "<arena compare>" (relative paths: the cwd)
     file = None if where.startswith("<") else where
     cfg = experiment_schema().check(doc, ctx)
+    if cfg["randomize"] is not None:   # every run draws its scenario for its seed
+        cfg["set"] = {**cfg["set"], "randomize": cfg["randomize"].to_dict()}
     base = ctx.base_dir.resolve()
     scenario_list = doc["scenarios"]
     entries: list[ScenarioEntry] = []

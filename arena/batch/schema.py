@@ -11,6 +11,7 @@ import difflib
 import re
 from typing import Any
 
+from ..config.randomize import RANDOMIZE_SCHEMA
 from ..config.schema import (AnyValue, Bool, Ctx, Either, Field, FilePath, KeywordArgs, ListOf, Mapping, Number,
                              Spec, Str)
 
@@ -178,4 +179,6 @@ def experiment_schema() -> Mapping:
                       "against each other over seeds and both starting sides"),
         "swap": Field(Bool(), True, "tournament: play each pair on both starting sides"),
         "set": Field(_Overrides(), {}, "--set style keys and the value every run sets them to"),
+        "randomize": Field(RANDOMIZE_SCHEMA, None,
+                           "every scenario's randomize: section (starts, goals, jitter, noise drawn per seed)"),
     }, name="experiment")

@@ -95,6 +95,12 @@ def write_report(out_dir: str | Path, *, plots: bool = True, quiet: bool = False
               "`success_ci_high`, `<metric>_mean`, `<metric>_ci_low`, `<metric>_ci_high`, `<metric>_n`); for a "
               "paper: [`summary.tex`](summary.tex) (booktabs)" + (", [`summary_groups.tex`](summary_groups.tex)"
                                                               if gtable else "") + ".", ""]
+    same = [s for s in summary if s.get("identical")]
+    if same:
+        lines += [f"**{len(same)} of {len(summary)} rows are one run repeated** (marked *identical*): every seed "
+                  "gave the same run, since nothing in it depends on the seed (no sensor noise, no `randomize:`). "
+                  "They get no interval; a `randomize:` section (starts, goals, obstacle jitter, sensor noise "
+                  "drawn per seed) makes the seeds mean something.", ""]
     if gtable:
         lines += ["## Per group of scenarios", "", markdown(gheader, gtable), "", "## Per scenario", ""]
     lines += [markdown(header, table), ""]

@@ -16,7 +16,8 @@ from typing import Any, Sequence
 
 from ..batch import FAILED_STATUSES
 
-__all__ = ["t_quantile_975", "mean_ci", "wilson_interval", "median", "params_key", "summarize"]
+__all__ = ["t_quantile_975", "mean_ci", "wilson_interval", "median", "params_key", "summarize",
+           "identical_across_seeds"]
 
 # Student t 0.975 quantiles for 1..30 degrees of freedom (the usual table)
 _T975 = (12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160,
@@ -74,6 +75,24 @@ def params_key(row: dict) -> tuple:
     return tuple(sorted((k, json.dumps(v, sort_keys=True)) for k, v in (row.get("params") or {}).items()))
 
 
+def identical_across_seeds(rows: Sequence[dict]) -> bool:
+    """Do the rows repeat one run? Several seeds, and per scenario (and parameter values)
+    every seed gave the same status and metrics: nothing in the runs depends on the seed (no
+    sensor noise, no ``randomize:``), so an interval over them would describe one run.
+
+    >>> a = {"scenario": "s", "seed": 1, "status": "reached_goal", "metrics": {"path_length": 3.0}}
+    >>> identical_across_seeds([a, {**a, "seed": 2}]), identical_across_seeds([a, {**a, "seed": 2, "metrics": {}}])
+    (True, False)
+    """
+    if len({r.get("seed") for r in rows}) < 2:
+        return False
+    runs: dict[tuple, set[str]] = {}
+    for r in rows:
+        key = (r.get("scenario"), params_key(r))
+        runs.setdefault(key, set()).add(json.dumps([r.get("status"), r.get("metrics")], sort_keys=True, default=str))
+    return all(len(v) == 1 for v in runs.values())
+
+
 def summarize(rows: Sequence[dict], by_group: bool = False) -> list[dict[str, Any]]:
     """One summary per scenario x controller x parameter values, in the rows' order (with
     ``by_group``: per scenario group x controller, pooling the group's scenarios and values).
@@ -81,7 +100,8 @@ def summarize(rows: Sequence[dict], by_group: bool = False) -> list[dict[str, An
     Success means status ``reached_goal``; path length and time to goal are over the
     successful runs (a failed run's path says nothing about the path to the goal);
     collisions over every completed run; ``failed`` counts runs that raised, were killed
-    or crashed.
+    or crashed; ``identical``: the seeds repeated one run (:func:`identical_across_seeds`),
+    ``distinct`` of them (a group pools several scenarios and parameter values).
     """
     groups: dict[tuple, list[dict]] = {}
     for row in rows:
@@ -106,6 +126,8 @@ def summarize(rows: Sequence[dict], by_group: bool = False) -> list[dict[str, An
             "scenario": scenario, "controller": controller,
             "params": {} if by_group else dict(members[0].get("params") or {}),
             "runs": len(members), "reached": len(ok), "failed": len(members) - len(completed),
+            "identical": identical_across_seeds(members),
+            "distinct": len({(r.get("scenario"), params_key(r)) for r in members}),
             "success": len(ok) / len(members), "success_ci": (lo, hi),
             "path_length": mean_ci(path), "path_length_median": median(path),
             "time_to_goal": mean_ci(ttg), "time_to_goal_median": median(ttg),

@@ -57,6 +57,14 @@ def summary_table(summary: Sequence[dict], first: str = "scenario") -> tuple[lis
     rows = []
     for s in summary:
         lo, hi = s["success_ci"]
+        if s.get("identical"):   # runs repeated by the seeds: an interval over copies describes nothing
+            n = s.get("distinct", 1)
+            runs = f"{s['runs']} (identical)" if n == 1 else f"{s['runs']} (identical seeds: {n} runs)"
+            rows.append([s["scenario"], s["controller"]] + [str(s["params"].get(p, "")) for p in params] + [
+                runs, f"{100 * s['success']:.0f} % ({'one run' if n == 1 else f'{n} runs'})",
+                fmt(s["path_length"][0]), fmt(s["path_length_median"]), fmt(s["time_to_goal"][0]),
+                fmt(s["collisions"][0], 1), str(s["failed"])])
+            continue
         rows.append([s["scenario"], s["controller"]] + [str(s["params"].get(p, "")) for p in params] + [
             str(s["runs"]), f"{100 * s['success']:.0f} % [{100 * lo:.0f}, {100 * hi:.0f}]",
             fmt_ci(s["path_length"]), fmt(s["path_length_median"]), fmt_ci(s["time_to_goal"]),
@@ -66,7 +74,8 @@ def summary_table(summary: Sequence[dict], first: str = "scenario") -> tuple[lis
 
 def summary_records(summary: Sequence[dict], first: str = "scenario") -> tuple[list[str], list[list[Any]]]:
     """The summary as numbers (``summary.csv``): per row the scenario (or group), controller,
-    parameters, runs, reached, failed, then ``success_rate`` with ``success_ci_low``,
+    parameters, runs, reached, failed, ``seeds_identical`` (every seed gave the same run: the
+    intervals describe one run), then ``success_rate`` with ``success_ci_low``,
     ``success_ci_high``, ``success_n``, and for each of :data:`SUMMARY_METRICS` its ``_mean``,
     ``_ci_low``, ``_ci_high`` (95 % Student-t; equal to the mean for one run) and ``_n``, and
     the median path length and time to goal. Missing values are empty cells.
@@ -83,8 +92,8 @@ def summary_records(summary: Sequence[dict], first: str = "scenario") -> tuple[l
         for k in s["params"]:
             if k not in params:
                 params.append(k)
-    header = [first, "controller"] + params + ["runs", "reached", "failed", "success_rate", "success_ci_low",
-                                                 "success_ci_high", "success_n"]
+    header = [first, "controller"] + params + ["runs", "reached", "failed", "seeds_identical", "success_rate",
+                                                 "success_ci_low", "success_ci_high", "success_n"]
     for m in SUMMARY_METRICS:
         header += [f"{m}_mean", f"{m}_ci_low", f"{m}_ci_high", f"{m}_n"]
     header += ["path_length_median", "time_to_goal_median"]
@@ -92,7 +101,7 @@ def summary_records(summary: Sequence[dict], first: str = "scenario") -> tuple[l
     for s in summary:
         lo, hi = s["success_ci"]
         row: list[Any] = [s["scenario"], s["controller"]] + [_param_cell(s["params"].get(p, "")) for p in params]
-        row += [s["runs"], s["reached"], s["failed"], s["success"], lo, hi, s["runs"]]
+        row += [s["runs"], s["reached"], s["failed"], bool(s.get("identical")), s["success"], lo, hi, s["runs"]]
         for m in SUMMARY_METRICS:
             mean, half = s[m]
             n = s.get(f"{m}_n", "")
