@@ -98,6 +98,21 @@ def test_a_drawn_goal_replaces_several_goals_and_the_file_goals_stay_otherwise()
     assert kept.goals == ((5.4, 2.0), (5.4, 3.5)) and 0.3 <= kept.pose.x <= 1.8
 
 
+def test_draws_stay_inside_a_world_with_an_origin():
+    """A world from its origin (here (-3, -2)) to origin + size: free starts and goals are
+    drawn inside it, off its border, and a region that misses it is an error."""
+    text = scenario_text("randomize: {start: free, goal: free, min_distance: 2}").replace(
+        "size: [6, 4]", "origin: [-3, -2], size: [6, 4]").replace("center: [3, 2]", "center: [0, 0]").replace(
+        "pose: [0.6, 2, 0]", "pose: [-2.4, 0, 0]").replace("goal: [5.4, 2]", "goal: [2.4, 0]")
+    spec = load_scenario_text(text)
+    for seed in range(8):
+        r = randomized(spec, seed).robots[0]
+        for x, y in ((r.pose.x, r.pose.y), r.goal):
+            assert -3 + 0.28 <= x <= 3 - 0.28 and -2 + 0.28 <= y <= 2 - 0.28
+    with pytest.raises(ConfigError, match=r"meets the world \(-3, -2\)-\(3, 2\)"):
+        load_scenario_text(text.replace("start: free", "start: [4, 0, 5, 1]"))
+
+
 @pytest.mark.parametrize("section, key, message", [
     ("randomize: {start: [7, 0, 9, 1]}", "randomize.start", "meets the world"),
     ("randomize: {start: free, robots: [r9]}", "randomize.robots", "no robot named 'r9'"),

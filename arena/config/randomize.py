@@ -140,8 +140,8 @@ def _moved(shape: Any, dx: float, dy: float, turn: float) -> Any:
 def _in_region(region: Any, world: Any, margin: float) -> Any:
     """The region (shapely) a centre may be drawn from: free, ``margin`` off obstacles and
     (with a border) the world's edges."""
-    w, h = world.size
-    inner = box(margin, margin, w - margin, h - margin) if world.border else box(0.0, 0.0, w, h)
+    x0, y0, x1, y1 = world.bounds          # origin .. origin + size
+    inner = box(x0 + margin, y0 + margin, x1 - margin, y1 - margin) if world.border else box(x0, y0, x1, y1)
     area = inner if region == "free" else inner.intersection(box(*region))
     geom = world.obstacle_geometry
     if not geom.is_empty:
@@ -255,15 +255,15 @@ class Randomize:
         for name in spec.robots or ():
             if name not in names:
                 raise spec.source.child("robots").error(f"no robot named {name!r} (robots: {', '.join(names)})")
-        w, h = scenario.world.size
+        wx0, wy0, wx1, wy1 = scenario.world.bounds
         for key in ("start", "goal"):
             region = getattr(spec, key)
             if region not in (None, "free"):
                 x0, y0, x1, y1 = region
-                if not (x0 < x1 and y0 < y1) or x1 < 0 or y1 < 0 or x0 > w or y0 > h:
+                if not (x0 < x1 and y0 < y1) or x1 < wx0 or y1 < wy0 or x0 > wx1 or y0 > wy1:
                     raise spec.source.child(key).error(
                         f"expected a region [x0, y0, x1, y1] with x0 < x1, y0 < y1 that meets the world "
-                        f"(0, 0)-({w:g}, {h:g})", list(region))
+                        f"({wx0:g}, {wy0:g})-({wx1:g}, {wy1:g})", list(region))
         randomized(scenario, scenario.seed, spec)
 
     @classmethod
