@@ -274,3 +274,35 @@ def test_event_kinds_keep_their_marker_in_every_layer_of_the_scene():
     for i, kind in enumerate(kinds):
         m = EVENT_STYLES[kind]
         assert (round(0.1 * (i + 1), 6), m.marker, m.color, m.size) in markers, kind
+
+
+def test_every_goal_of_a_robot_is_drawn_numbered_and_moving_obstacles_apart():
+    """Several goals: a star each in the robot's colour, numbered in order beside it, the
+    current goal in the tolerance circle; a behaviour's obstacle in ``moving``, a pushable
+    one in ``movable``, each where its body is."""
+    sim = arena.load_text("""
+world:
+  size: [6, 4]
+  obstacles:
+    - {type: rect, center: [1, 3.5], size: [0.2, 0.2], movable: true}
+    - {type: circle, center: [5, 0.5], radius: 0.2, behavior: {type: waypoints, points: [[1, 0.5]], speed: 0.5}}
+robots:
+  - {name: r1, pose: [1, 1.5, 0], goals: [[2, 2], [4, 3], [5, 1]], model: %s}
+""" % (DIFF % ""))
+    for _ in range(100):     # 1 s: the disc moves 0.5 m west
+        sim.step()
+    canvas = _record(sim)
+    color = robot_color(sim.robots[0])
+    stars = [c.args[:2] for c in canvas.of_kind("marker") if c.args[2] == "*"]
+    assert stars == [(2.0, 2.0), (4.0, 3.0), (5.0, 1.0)]
+    assert all(c.kwargs["color"] == color for c in canvas.of_kind("marker") if c.args[2] == "*")
+    numbers = [(c.args[2], c.args[0], c.kwargs["anchor"]) for c in canvas.of_kind("text") if c.args[2] in "123"]
+    assert numbers == [(str(k + 1), g[0] + sim.goal_tolerance, "right") for k, g in enumerate(stars)]
+    rings = [c.args[0] for c in canvas.of_kind("circle") if c.kwargs["fill"] is None]
+    assert rings == [(2.0, 2.0)]                      # the current goal only
+    assert not [c for c in _record(sim, labels=False).of_kind("text") if c.args[2] in "123"]
+    moving = [np.asarray(c.args[0]) for c in canvas.of_kind("polygon") if c.kwargs["fill"] == "moving"]
+    assert len(moving) == 1 and moving[0].mean(axis=0) == pytest.approx((5 - 0.5 * sim.t, 0.5), abs=0.02)
+    assert [c.kwargs["outline"] for c in canvas.of_kind("polygon") if c.kwargs["fill"] == "moving"] == ["moving_edge"]
+    assert len([c for c in canvas.of_kind("polygon") if c.kwargs["fill"] == "movable"]) == 1
+    assert resolve_color("moving") != resolve_color("movable") != resolve_color("obstacle")

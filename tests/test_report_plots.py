@@ -109,6 +109,39 @@ def test_run_plot_legend_stays_clear_of_the_data_and_labels_clear_of_the_goal():
     plt.close(fig)
 
 
+def test_run_plot_draws_every_goal_in_order_and_names_moving_obstacles():
+    """A robot with three goals reaches two of them: three stars numbered 1-3 beside them,
+    also without the simulation (the result keeps the goals); a moving obstacle in the legend
+    apart from a pushable object."""
+    sim = arena.load_text(f"""
+name: goals
+max_time: 6
+world:
+  size: [5, 3]
+  obstacles:
+    - {{type: rect, center: [1.0, 0.4], size: [0.3, 0.3], movable: true}}
+    - {{type: circle, center: [4.5, 2.6], radius: 0.2, behavior: {{type: waypoints, points: [[1, 2.6]], speed: 0.3}}}}
+robots:
+  - name: r1
+    pose: [0.5, 1.5, 0]
+    goals: [[1.5, 1.5], [2.5, 1.5], [4.5, 0.5]]
+    model: {MODEL}
+    controller: {{class: "controllers.basic_motion:Constant", params: {{v: 0.5}}}}
+""")
+    result = sim.run()
+    assert [t is not None for _, t in result.robots["r1"].goals] == [True, True, False]
+    for ax in (plot_run(result, sim=sim), plot_run(result)):
+        stars = [(ln.get_xdata()[0], ln.get_ydata()[0]) for ln in ax.lines
+                 if ln.get_marker() == MPL_MARKERS[GOAL_MARK.marker]]
+        assert stars == [(1.5, 1.5), (2.5, 1.5), (4.5, 0.5)]
+        numbers = {t.get_text(): t.xy for t in ax.texts if t.get_text() in ("1", "2", "3")}
+        assert numbers == {"1": (1.5, 1.5), "2": (2.5, 1.5), "3": (4.5, 0.5)}
+        assert "goal, in order" in legend_texts(ax)
+    texts = legend_texts(plot_run(result, sim=sim))
+    assert "movable object" in texts and "moving obstacle (at the end)" in texts
+    plt.close("all")
+
+
 def test_run_plot_draws_into_a_given_axes_and_without_a_simulation():
     sim, result = straight_run(wall=False)
     fig, (left, right) = plt.subplots(1, 2)
@@ -305,3 +338,20 @@ def test_palette_is_colour_blind_safe_okabe_ito():
     assert len({resolve_color(m.color) for m in EVENT_STYLES.values() if m.top}) == 4     # decisions: 4 hues
     assert len({m.marker for m in EVENT_STYLES.values() if m.marker}) == len(
         {m.label for m in EVENT_STYLES.values() if m.marker})                              # a shape per kind
+
+
+def test_trajectory_panels_draw_every_goal_of_every_run():
+    """A robot's several goals, and each value of a swept ``goal`` or ``goals``, are stars."""
+    from arena.report.plots import _starts_and_goals
+    sim = arena.load_text(f"""
+world: {{size: [5, 3]}}
+robots: [{{name: r1, pose: [0.5, 1.5, 0], goals: [[1, 1], [2, 2]], model: {MODEL}}}]
+""")
+    rows = [{"robot": "r1", "params": {}}, {"robot": "r1", "params": {"robots[0].goal": [4, 1]}},
+            {"robot": "r1", "params": {"robots[0].goals": [[3, 2], [4, 2.5]]}}]
+    fig, ax = plt.subplots()
+    _starts_and_goals(ax, sim, rows)
+    stars = [(ln.get_xdata()[0], ln.get_ydata()[0]) for ln in ax.lines
+             if ln.get_marker() == MPL_MARKERS[GOAL_MARK.marker]]
+    assert stars == [(1, 1), (2, 2), (4, 1), (3, 2), (4, 2.5)]
+    plt.close(fig)

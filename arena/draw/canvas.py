@@ -124,8 +124,9 @@ class Canvas:
 
     def text(self, x: float, y: float, text: str, *, color: str = "text", size: int = 14,
              anchor: str = "center") -> None:
-        """Text of ``size`` pixels at a world point: centred on it (``"center"``), or centred
-        above it (``"above"``: its bottom edge a few pixels over the point) or below it."""
+        """Text of ``size`` pixels at a world point: centred on it (``"center"``), centred
+        above it (``"above"``: its bottom edge a few pixels over the point) or below it, or
+        right of it (``"right"``: its left edge a few pixels past the point, centred in height)."""
 
     def grid(self, cells: np.ndarray, origin: tuple[float, float], resolution: float, *,
              color: str) -> None:

@@ -11,8 +11,9 @@ occupancy grids -- with geometry in world metres and *semantic* colours (``"obst
 What is drawn, and from where:
 
 - map: the world rectangle in ``free``, bitmap cells and static obstacles in ``obstacle``;
-- zones, movable objects, goals (a circle of the goal tolerance and a star in the robot's
-  colour), trails (from the run's trajectories, in the robot's colour, above the beams);
+- zones, movable objects and moving obstacles (``moving``), every goal of a robot (a star in
+  its colour, numbered when there are several; the current one in a circle of the goal
+  tolerance), trails (from the run's trajectories, in the robot's colour, above the beams);
 - sensors of running robots (a finished robot draws none) by their *reading type* (:mod:`arena.sensors.readings`), so new sensors show up
   without changes here: ``Scan`` as thin translucent rays in the robot's colour and hit
   dots from the sensor's mount pose,
@@ -138,15 +139,14 @@ class Scene:
                     canvas.text(c.x, zone.geometry.bounds[1], zone.name, color="zone_edge", size=LABEL_FONT_PX,
                                 anchor="below")
         if layers.movables:
-            for m in sim.world.movables:
+            moving = {id(m) for m in getattr(sim.world, "moving", ())}
+            for m in sim.world.movables:   # pushable objects, and obstacles a behaviour moves
+                fill = "moving" if id(m) in moving else "movable"
                 for ring in polygon_rings(m.polygon()):
-                    canvas.polygon(np.asarray(ring)[:-1], fill="movable", outline="movable_edge")
+                    canvas.polygon(np.asarray(ring)[:-1], fill=fill, outline=fill + "_edge")
         if layers.goals:
             for robot in sim.robots:
-                if robot.goal is not None:
-                    color = robot_color(robot)
-                    canvas.circle(tuple(robot.goal), sim.goal_tolerance, fill=None, outline=color, width=2)
-                    canvas.marker(robot.goal[0], robot.goal[1], GOAL_MARK.marker, color=color, size=GOAL_MARK.size)
+                self._draw_goals(canvas, robot)
         if layers.starts:
             for robot in sim.robots:
                 canvas.marker(robot.start.x, robot.start.y, "o", color=robot_color(robot), size=6)
@@ -168,6 +168,21 @@ class Scene:
             for robot in sim.robots:
                 self._draw_robot(canvas, robot)
         canvas.flush()
+
+    def _draw_goals(self, canvas: Canvas, robot: "Robot") -> None:
+        """Every goal of the robot as a star in its colour, the current one in a circle of the
+        goal tolerance; several goals are numbered in the order they are reached."""
+        goals = [tuple(g) for g in robot.goals]
+        if robot.goal is not None and tuple(robot.goal) not in goals:   # a goal set by hand
+            goals = [tuple(robot.goal)]
+        color = robot_color(robot)
+        if robot.goal is not None:
+            canvas.circle(tuple(robot.goal), self.sim.goal_tolerance, fill=None, outline=color, width=2)
+        for k, (gx, gy) in enumerate(goals):
+            canvas.marker(gx, gy, GOAL_MARK.marker, color=color, size=GOAL_MARK.size)
+            if len(goals) > 1 and self.layers.labels:   # beside the star, never on it
+                canvas.text(gx + self.sim.goal_tolerance, gy, str(k + 1), color=color, size=LABEL_FONT_PX,
+                            anchor="right")
 
     def _trail(self, robot: "Robot") -> np.ndarray:
         traj = self.sim.trajectories[robot.name]

@@ -57,6 +57,8 @@ PALETTE: dict[str, RGBA] = {
     "border": (30, 32, 38, 255),
     "movable": (214, 176, 122, 255),
     "movable_edge": (140, 98, 52, 255),
+    "moving": (178, 160, 214, 255),        # an obstacle a behaviour moves: lavender
+    "moving_edge": (98, 76, 150, 255),
     "zone": (86, 180, 233, 60),            # sky blue, translucent
     "zone_edge": (0, 114, 178, 255),
     "goal": (240, 228, 66, 255),           # Okabe-Ito yellow, dark-edged stars

@@ -156,9 +156,10 @@ class MatplotlibCanvas(Canvas):
         self.ax.plot([x], [y], zorder=self._next(), **marker_style(kind, color, size))
 
     def text(self, x, y, text, *, color="text", size=14, anchor="center"):
-        offset = {"above": (0, 2), "below": (0, -2)}.get(anchor, (0, 0))
+        offset = {"above": (0, 2), "below": (0, -2), "right": (3, 0)}.get(anchor, (0, 0))
         va = {"above": "bottom", "below": "top"}.get(anchor, "center")
-        self.ax.annotate(text, (x, y), xytext=offset, textcoords="offset points", ha="center", va=va,
+        ha = "left" if anchor == "right" else "center"
+        self.ax.annotate(text, (x, y), xytext=offset, textcoords="offset points", ha=ha, va=va,
                          color=_rgba(color), fontsize=size * 0.6, zorder=self._next())
 
     def grid(self, cells, origin, resolution, *, color):

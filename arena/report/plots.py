@@ -40,7 +40,7 @@ FIGURE_FORMATS: tuple[str, ...] = ("png", "svg")
 METRIC_LABELS = {"path_length": "path length [m]", "time_to_goal": "time to goal [s]",
                  "success": "success rate [%]", "collisions": "collisions"}
 
-_GOAL_KEY = re.compile(r"^robots\[(\d+)\]\.goal$")
+_GOAL_KEY = re.compile(r"^robots\[(\d+)\]\.(goals?)$")
 
 
 def load_manifest(out_dir: Path) -> dict:
@@ -151,7 +151,8 @@ def plot_trajectories(out_dir: Path, rows: Sequence[dict], path: Path, manifest:
 
 
 def _starts_and_goals(ax: Any, sim: Simulation, rows: Sequence[dict]) -> None:
-    """The first robot's start, and the goal of every run (a swept goal: each of its values)."""
+    """The first robot's start, and every goal of every run (a swept ``goal`` or ``goals``: each
+    of its values)."""
     if not sim.robots:
         return
     robot = sim.robots[0]
@@ -160,12 +161,12 @@ def _starts_and_goals(ax: Any, sim: Simulation, rows: Sequence[dict]) -> None:
     goals: dict[tuple[float, float], None] = {}
     for row in rows or [{}]:
         i = index.get(row.get("robot"), 0)
-        goal = sim.robots[i].goal
+        points = list(sim.robots[i].goals)
         for key, value in (row.get("params") or {}).items():
             m = _GOAL_KEY.match(key)
-            if m and int(m.group(1)) == i:
-                goal = value
-        if goal is not None:
+            if m and int(m.group(1)) == i and value is not None:
+                points = [value] if m.group(2) == "goal" else list(value)
+        for goal in points:
             goals[(float(goal[0]), float(goal[1]))] = None
     for gx, gy in goals:
         ax.plot(gx, gy, zorder=12, **marker_style(GOAL_MARK.marker, "goal", GOAL_MARK.size))

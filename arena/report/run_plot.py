@@ -94,22 +94,28 @@ def plot_run(result: RunResult | Simulation, ax: Any = None, *, sim: Simulation 
     handles = robot_handles + [Line2D([], [], label="start", **marker_style(START_MARK.marker, first,
                                                                                START_MARK.size))] + handles
     goals = _goals(result, sim)
-    for name, (gx, gy) in goals.items():
+    for name, points in goals.items():
         color = colors.get(name, "goal")
-        if sim is not None:   # the goal tolerance, as in the view
-            ax.add_patch(Circle((gx, gy), sim.goal_tolerance, fc="none", ec=mpl_color(color), lw=1.2, zorder=z - 1))
-        ax.plot(gx, gy, zorder=z + 9, **marker_style(GOAL_MARK.marker, color, GOAL_MARK.size))
-        if len(goals) > 1:   # whose goal: beside the star, never on it
-            ax.annotate(name, (gx, gy), xytext=(8, 6), textcoords="offset points", ha="left", va="bottom",
-                        fontsize=8, color=mpl_color("text"), zorder=z + 4,
-                        bbox={"boxstyle": "round,pad=0.15", "fc": (1, 1, 1, 0.75), "ec": "none"})
+        for k, (gx, gy) in enumerate(points):
+            if sim is not None:   # the goal tolerance, as in the view
+                ax.add_patch(Circle((gx, gy), sim.goal_tolerance, fc="none", ec=mpl_color(color), lw=1.2,
+                                    zorder=z - 1))
+            ax.plot(gx, gy, zorder=z + 9, **marker_style(GOAL_MARK.marker, color, GOAL_MARK.size))
+            # whose goal, and which in order: beside the star, never on it
+            label = " ".join(([name] if len(goals) > 1 else []) + ([str(k + 1)] if len(points) > 1 else []))
+            if label:
+                ax.annotate(label, (gx, gy), xytext=(8, 6), textcoords="offset points", ha="left", va="bottom",
+                            fontsize=8, color=mpl_color("text"), zorder=z + 4,
+                            bbox={"boxstyle": "round,pad=0.15", "fc": (1, 1, 1, 0.75), "ec": "none"})
     if sim is not None:   # zone names under their zones (the scene leaves labels to the legend)
         for zone in sim.world.zones:
             c = zone.geometry.centroid
             ax.annotate(zone.name, (c.x, zone.geometry.bounds[1]), xytext=(0, -3), textcoords="offset points",
                         ha="center", va="top", fontsize=8, color=mpl_color("zone_edge"), zorder=z + 4)
     if goals:
-        handles.append(Line2D([], [], label="goal" if len(goals) == 1 else "goal (robot's colour)",
+        several = any(len(points) > 1 for points in goals.values())
+        label = "goal" if len(goals) == 1 else "goal (robot's colour)"
+        handles.append(Line2D([], [], label=label + (", in order" if several else ""),
                               **marker_style(GOAL_MARK.marker, colors[next(iter(goals))], GOAL_MARK.size)))
     handles += _draw_events(ax, result, colors, z + 5)
     if reference is not None:
@@ -145,11 +151,20 @@ def _extent(result: RunResult) -> tuple[float, float]:
     return (float(max(hi[0], 1.0)) * 1.05, float(max(hi[1], 1.0)) * 1.05)
 
 
-def _goals(result: RunResult, sim: Simulation | None) -> dict[str, tuple[float, float]]:
-    if sim is None:
-        return {}
-    return {r.name: (float(r.goal[0]), float(r.goal[1])) for r in sim.robots
-            if r.goal is not None and r.name in result.robots}
+def _goals(result: RunResult, sim: Simulation | None) -> dict[str, list[tuple[float, float]]]:
+    """Every robot's goals in the order they are reached: from the simulation, else the
+    result's (a result keeps them when a robot has several)."""
+    goals: dict[str, list[tuple[float, float]]] = {}
+    for name, robot in result.robots.items():
+        points = [tuple(g) for g, _ in robot.goals]
+        if sim is not None and name in sim.robot_by_name:
+            r = sim.robot_by_name[name]
+            points = [tuple(g) for g in r.goals]
+            if r.goal is not None and tuple(r.goal) not in points:   # a goal set by hand
+                points = [tuple(r.goal)]
+        if points:
+            goals[name] = [(float(x), float(y)) for x, y in points]
+    return goals
 
 
 def _world_handles(sim: Simulation, Patch: Any) -> list[Any]:
@@ -158,8 +173,11 @@ def _world_handles(sim: Simulation, Patch: Any) -> list[Any]:
     handles = []
     if world.static_shapes or world.bitmap is not None:
         handles.append(Patch(fc=mpl_color("obstacle"), ec=mpl_color("obstacle_edge"), label="obstacle"))
-    if world.movables:
+    moving = {id(m) for m in getattr(world, "moving", ())}
+    if any(id(m) not in moving for m in world.movables):
         handles.append(Patch(fc=mpl_color("movable"), ec=mpl_color("movable_edge"), label="movable object"))
+    if moving:
+        handles.append(Patch(fc=mpl_color("moving"), ec=mpl_color("moving_edge"), label="moving obstacle (at the end)"))
     if world.zones:
         names = ", ".join(z.name for z in world.zones[:3]) + (", ..." if len(world.zones) > 3 else "")
         handles.append(Patch(fc=mpl_color("zone"), ec=mpl_color("zone_edge"), label=f"zone ({names})"))

@@ -276,7 +276,8 @@ class PygameCanvas(Canvas):
         img = self.text_surface(text, color, size)
         sx, sy = self.camera.to_screen(x, y)
         top = {"above": sy - img.get_height() - 2, "below": sy + 2}.get(anchor, sy - img.get_height() / 2)
-        self.surface.blit(img, (round(sx - img.get_width() / 2), round(top)))
+        left = sx + 3 if anchor == "right" else sx - img.get_width() / 2
+        self.surface.blit(img, (round(left), round(top)))
 
     def text_surface(self, text: str, color: str, size: int):
         """The rendered text (anti-aliased, the pictures' font at ``size`` px), cached."""
