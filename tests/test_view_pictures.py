@@ -192,3 +192,29 @@ robots:
     # after the first frame, each frame's control block names index 255 transparent ("unchanged")
     data = out.read_bytes()
     assert data.count(b"!\xf9\x04\x04") == 1 and data.count(b"!\xf9\x04\x05") == 10
+
+
+def test_run_and_view_record_the_same_video_from_the_same_options(tmp_path, capsys):
+    """``arena view --video`` takes ``arena run --video``'s options, ``--follow`` too, and the
+    two commands write the same file byte for byte; an unknown robot to follow is an input error."""
+    scenario = tmp_path / "go.yaml"
+    scenario.write_text(f"""
+max_time: 1.5
+world: {{size: [6, 4]}}
+robots:
+  - {{name: r1, pose: [1, 1, 0], model: {_model(LIDAR)},
+     controller: {{class: "controllers.basic_motion:Constant", params: {{v: 0.3}}}}}}
+  - {{name: r2, pose: [5, 3, 180], model: {_model(LIDAR)}}}
+""")
+    options = ["--fps", "4", "--size", "200x150", "--layers=-trails,+grid", "--max-rays", "3", "--follow", "r2"]
+    files = []
+    for command in ("run", "view"):
+        files.append(tmp_path / f"{command}.gif")
+        assert cli.main([command, str(scenario), "--video", str(files[-1]), *options]) == 0
+    assert files[0].read_bytes() == files[1].read_bytes()
+    unfollowed = tmp_path / "plain.gif"
+    assert cli.main(["run", str(scenario), "--video", str(unfollowed), *options[:-2]]) == 0
+    assert unfollowed.read_bytes() != files[0].read_bytes()     # following moves the camera
+    capsys.readouterr()
+    assert cli.main(["run", str(scenario), "--video", str(tmp_path / "x.gif"), "--follow", "r9"]) == 2
+    assert "no robot named 'r9'" in capsys.readouterr().err

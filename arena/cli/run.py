@@ -17,7 +17,7 @@ from ..sim import Simulation, load
 from ..video import VideoRecorder
 from .registry import COMMANDS, Command
 
-__all__ = ["Run", "Validate", "scenario_overrides", "add_picture_arguments", "video_recorder"]
+__all__ = ["Run", "Validate", "scenario_overrides", "add_picture_arguments", "followed_robot", "video_recorder"]
 
 
 def add_picture_arguments(p: argparse.ArgumentParser, window: bool = False) -> None:
@@ -31,8 +31,17 @@ def add_picture_arguments(p: argparse.ArgumentParser, window: bool = False) -> N
     p.add_argument("--max-rays", type=int, default=None, metavar="N",
                    help="lidar rays drawn per scan (0: every beam; videos default to 60 rays a frame shared "
                         "by the scans, at least 8 each; the window draws every beam)")
-    if not window:
+    if not window:   # the view has its own (for the window too)
         p.add_argument("--size", type=size_argument, default=None, help="video frame size WxH [px] (default 640 px wide)")
+        p.add_argument("--follow", metavar="ROBOT", help="with --video: the camera follows this robot, zoomed in")
+
+
+def followed_robot(sim: Simulation, args: argparse.Namespace) -> str | None:
+    """``--follow ROBOT``, checked against the scenario's robots."""
+    name = getattr(args, "follow", None)
+    if name is not None and name not in sim.robot_by_name:
+        raise ConfigError(f"no robot named {name!r} (robots: {', '.join(sim.robot_by_name)})", key="--follow")
+    return name
 
 
 def size_argument(text: str) -> tuple[int, int]:
@@ -97,7 +106,8 @@ class Run(Command):
     def run(self, args: argparse.Namespace) -> int:
         sim = load(args.scenario, seed=args.seed, overrides=scenario_overrides(args))
         reference, ref_robot = _reference(args, sim)
-        recorder = video_recorder(sim, args) if args.video else None
+        follow = followed_robot(sim, args)
+        recorder = video_recorder(sim, args, follow=follow) if args.video else None
         result = sim.run()
         if recorder is not None:
             recorder.close()

@@ -10,7 +10,8 @@ from ..errors import ConfigError
 from ..sim import load
 from ..view import KEY_BINDINGS, PygameMissing, ViewApp, ViewUnavailable, render_screenshot
 from .registry import COMMANDS, Command
-from .run import add_picture_arguments, picture_layers, scenario_overrides, size_argument, video_recorder
+from .run import (add_picture_arguments, followed_robot, picture_layers, scenario_overrides, size_argument,
+                  video_recorder)
 
 __all__ = ["View"]
 
@@ -46,9 +47,7 @@ class View(Command):
 
     def run(self, args: argparse.Namespace) -> int:
         sim = load(args.scenario, seed=args.seed, overrides=scenario_overrides(args))
-        if args.follow is not None and args.follow not in sim.robot_by_name:
-            raise ConfigError(f"no robot named {args.follow!r} (robots: {', '.join(sim.robot_by_name)})",
-                              key="--follow")
+        followed_robot(sim, args)
         layers = picture_layers(args)
         try:
             if args.screenshot:
