@@ -152,6 +152,8 @@ def test_help_shows_the_key_of_every_marker():
 def test_layer_keys_and_layers_option_switch_layers(tmp_path, capsys):
     sim = two_lidar_robots()
     app = ViewApp(sim, size=(320, 240))
+    from arena.draw import LAYER_NAMES
+    assert sorted(LAYER_KEYS.values()) == sorted(LAYER_NAMES)          # a key for every layer
     for name, layer in LAYER_KEYS.items():
         before = getattr(app.renderer.layers, layer)
         app.handle_event(pygame.event.Event(pygame.KEYDOWN, key=getattr(pygame, f"K_{name}"), mod=0))

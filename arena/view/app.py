@@ -42,12 +42,14 @@ KEY_BINDINGS: tuple[tuple[str, str], ...] = (
     ("h", "this help and the key"),
     ("t b e z", "trails, beams, events, zones on/off"),
     ("g k l i m", "grid, scale bar, labels, HUD, map on/off"),
+    ("o x p u", "movable objects, goals, starts, robots on/off"),
     ("Esc", "quit"),
 )
 
 #: key -> the layer it switches on and off (:class:`arena.draw.Layers`)
 LAYER_KEYS: dict[str, str] = {"t": "trails", "b": "sensors", "e": "events", "z": "zones", "g": "grid",
-                              "k": "scale", "l": "labels", "i": "hud", "m": "map"}
+                              "k": "scale", "l": "labels", "i": "hud", "m": "map", "o": "movables", "x": "goals",
+                              "p": "starts", "u": "robots"}
 
 WARPS: tuple[float, ...] = (0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0, 128.0, math.inf)
 TELEOP_TURN_RATE = 1.5     # [rad/s] yaw rate while an arrow key is held
