@@ -67,7 +67,7 @@ def bench_sim(spec: dict, steps: int) -> float:
     env = ArenaParallelEnv(spec)
     env.reset(seed=0)
     sim, n = env.sim, env.n_substeps
-    plan = [[(sim.robot(k), env._by_name[k].actions[k].command(v)) for k, v in a.items()]
+    plan = [[(k, env._by_name[k].actions[k].command(v)) for k, v in a.items()]
             for a in _actions(env, steps)]
     agent_steps = 0
     start = time.perf_counter()
@@ -75,8 +75,8 @@ def bench_sim(spec: dict, steps: int) -> float:
         if not sim.running:
             env.reset()
             sim = env.sim
-            commands = [(sim.robot(r.name), c) for r, c in commands]
-        for robot, command in commands:
+        for name, command in commands:
+            robot = sim.robot_by_name[name]   # this episode's robot (a reset makes new ones)
             if robot.running:
                 robot.drive.command(command)
                 agent_steps += 1

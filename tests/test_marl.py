@@ -145,6 +145,61 @@ def test_same_seed_same_episode_in_both_apis(goal_file):
     assert not np.array_equal(pz_run(4), pz_run(5))
 
 
+SEEDED_SCENARIO = """
+name: seeded
+max_time: 20
+world:
+  size: [6, 4]
+  generate: {count: 6, shapes: {rect: 1, circle: 1}, size: [0.3, 0.6], clearance: 0.3}
+  obstacles: [{type: circle, center: [3, 3], radius: 0.2, behavior: {type: wander, speed: 0.3}}]
+robots:
+  - name: agent
+    pose: [1, 1, 0]
+    goal: [5, 1]
+    model: {shape: {type: circle, radius: 0.15},
+            drive: {type: differential, wheel_radius: 0.05, axle_half_length: 0.1, max_wheel_speed: 20},
+            sensors: [{type: pose}, {type: lidar, beams: 36, range: [0.05, 5], noise: {sigma: 0.02}}]}
+"""
+
+
+def test_one_seed_is_one_episode_across_the_gym_and_pettingzoo_apis(tmp_path):
+    """A scenario whose every part depends on the seed (a generated world, a wandering
+    obstacle, lidar noise), one robot: the Gym env and the PettingZoo env given the same seed,
+    options and actions give bit-identical observations and rewards; another seed differs."""
+    path = tmp_path / "seeded.yaml"
+    path.write_text(SEEDED_SCENARIO)
+    actions = np.random.default_rng(0).uniform(-1, 1, (40, 2)).astype(np.float32)
+    options = {"goal": [5, 3]}
+
+    def gym_run(seed):
+        env = ArenaEnv(path)
+        obs, _ = env.reset(seed=seed, options=options)
+        out, rewards = [obs], []
+        for a in actions:
+            obs, r, *_ = env.step(a)
+            out.append(obs)
+            rewards.append(r)
+        return out, rewards
+
+    def pz_run(seed):
+        env = ArenaParallelEnv(path)
+        obs, _ = env.reset(seed=seed, options={"robots": {"agent": options}})
+        out, rewards = [obs["agent"]], []
+        for a in actions:
+            obs, r, *_ = env.step({"agent": a})
+            out.append(obs["agent"])
+            rewards.append(r["agent"])
+        return out, rewards
+
+    (g_obs, g_rew), (p_obs, p_rew) = gym_run(7), pz_run(7)
+    assert len(g_obs) == len(p_obs) == len(actions) + 1
+    for g, p in zip(g_obs, p_obs):
+        assert g.keys() == p.keys() and all(np.array_equal(g[k], p[k]) for k in g)
+    assert g_rew == p_rew and any(g_rew)
+    other, _ = pz_run(8)
+    assert not np.array_equal(other[0]["lidar"], p_obs[0]["lidar"])
+
+
 def test_reset_options_are_checked():
     env = ArenaEnv("worlds/games/race.yaml")
     with pytest.raises(ConfigError, match=r"options.pose: expected a pose"):
