@@ -68,9 +68,9 @@ def _pose_space(reading, sim):
 
 
 def _pose_value(reading, sim):
-    b = _xy_bound(sim)
-    return np.clip(np.array([reading[0], reading[1], wrap_angle(reading[2])], dtype=np.float32),
-                   [-b, -b, -math.pi], [b, b, math.pi]).astype(np.float32)
+    b = _xy_bound(sim)   # scalar clipping: np.clip with list bounds costs more than the env step's rest
+    return np.array([min(max(reading[0], -b), b), min(max(reading[1], -b), b), wrap_angle(reading[2])],
+                    dtype=np.float32)
 
 
 def _objects_space(reading, sim):
@@ -79,10 +79,9 @@ def _objects_space(reading, sim):
 
 
 def _objects_value(reading, sim):
-    out = np.array(reading.poses, dtype=np.float64).reshape(-1, 3)
-    out[:, 2] = [wrap_angle(a) for a in out[:, 2]]
     b = _xy_bound(sim)
-    return np.clip(out, [-b, -b, -math.pi], [b, b, math.pi]).astype(np.float32)
+    return np.array([(min(max(x, -b), b), min(max(y, -b), b), wrap_angle(a)) for x, y, a in reading.poses],
+                    dtype=np.float32).reshape(-1, 3)
 
 
 def _detections_space(reading, sim):

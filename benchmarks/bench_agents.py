@@ -10,7 +10,9 @@
    the real-time factor, against the same world without the crowd (the 10 lidar robots alone)
    and the share of the time the agents' decisions take. Target: RTF >= 5.
 
-Each figure is the best of three alternating runs (the machine may be shared).
+Each figure is the best of three alternating runs, by the wall clock and by this process's
+CPU time (``time.process_time``): on a shared machine the wall clock counts the time other
+processes hold the cores, the CPU time does not, so it is what an unloaded core would give.
 
 Usage: ``python benchmarks/bench_agents.py [--env-steps 2000] [--crowd-time 10]``.
 """
@@ -45,23 +47,34 @@ def _actions(env, n: int) -> list[dict]:
     return [{a: rng.uniform(-0.4, 0.4, 2).astype(np.float32) for a in env.possible_agents} for _ in range(n)]
 
 
-def bench_env(spec: dict, steps: int) -> float:
+class Clock:
+    """Wall-clock and CPU seconds since it was made."""
+
+    def __init__(self) -> None:
+        self.wall, self.cpu = time.perf_counter(), time.process_time()
+
+    def rates(self, amount: float) -> tuple[float, float]:
+        """``amount`` per wall-clock second and per CPU second."""
+        return amount / (time.perf_counter() - self.wall), amount / (time.process_time() - self.cpu)
+
+
+def bench_env(spec: dict, steps: int) -> tuple[float, float]:
     from arena.pettingzoo import ArenaParallelEnv
     env = ArenaParallelEnv(spec)
     env.reset(seed=0)
     actions = _actions(env, steps)
     agent_steps = 0
-    start = time.perf_counter()
+    clock = Clock()
     for a in actions:
         live = {k: v for k, v in a.items() if k in env.agents}
         env.step(live)
         agent_steps += len(live)
         if not env.agents:
             env.reset()
-    return agent_steps / (time.perf_counter() - start)
+    return clock.rates(agent_steps)
 
 
-def bench_sim(spec: dict, steps: int) -> float:
+def bench_sim(spec: dict, steps: int) -> tuple[float, float]:
     """Agent-step-equivalents/s of the bare Simulation: the same commands and physics steps."""
     from arena.pettingzoo import ArenaParallelEnv
     env = ArenaParallelEnv(spec)
@@ -70,7 +83,7 @@ def bench_sim(spec: dict, steps: int) -> float:
     plan = [[(k, env._by_name[k].actions[k].command(v)) for k, v in a.items()]
             for a in _actions(env, steps)]
     agent_steps = 0
-    start = time.perf_counter()
+    clock = Clock()
     for commands in plan:
         if not sim.running:
             env.reset()
@@ -83,7 +96,7 @@ def bench_sim(spec: dict, steps: int) -> float:
         for _ in range(n):
             if sim.running:
                 sim.step()
-    return agent_steps / (time.perf_counter() - start)
+    return clock.rates(agent_steps)
 
 
 def crowd_sim(crowd: bool):
@@ -101,8 +114,9 @@ def crowd_sim(crowd: bool):
     return sim
 
 
-def bench_crowd(crowd: bool, sim_time: float) -> tuple[float, float]:
-    """(real-time factor, share of the wall time in the behaviours' decisions)."""
+def bench_crowd(crowd: bool, sim_time: float) -> tuple[float, float, float]:
+    """(real-time factor by the wall clock, by CPU time, share of the CPU time in the
+    behaviours' decisions)."""
     sim = crowd_sim(crowd)
     decide = 0.0
     movers = sim.movers
@@ -111,15 +125,15 @@ def bench_crowd(crowd: bool, sim_time: float) -> tuple[float, float]:
 
         def timed(steps, t):
             nonlocal decide
-            t0 = time.perf_counter()
+            t0 = time.process_time()
             original(steps, t)
-            decide += time.perf_counter() - t0
+            decide += time.process_time() - t0
         movers.step = timed
-    start = time.perf_counter()
+    clock = Clock()
     while sim.t < sim_time - 1e-9:
         sim.step()
-    wall = time.perf_counter() - start
-    return sim.t / wall, decide / wall
+    wall, cpu = clock.rates(sim.t)
+    return wall, cpu, decide * cpu / sim.t
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -130,24 +144,31 @@ def main(argv: list[str] | None = None) -> int:
     spec = sumo_four()
     bench_env(spec, 100)   # warm-up (imports, numba compiles)
     bench_crowd(True, 0.5)
-    env_rate = sim_rate = 0.0
+    env_rate = sim_rate = (0.0, 0.0)
     for _ in range(3):
-        sim_rate = max(sim_rate, bench_sim(spec, args.env_steps))
-        env_rate = max(env_rate, bench_env(spec, args.env_steps))
+        sim_rate = tuple(map(max, sim_rate, bench_sim(spec, args.env_steps)))
+        env_rate = tuple(map(max, env_rate, bench_env(spec, args.env_steps)))
     print("PettingZoo parallel env, sumo with 4 robots, control period 0.1 s, dt 0.01 s")
-    print(f"  bare simulation       {sim_rate:9.0f} agent-step equivalents/s")
-    print(f"  ArenaParallelEnv      {env_rate:9.0f} agent-steps/s   (env/sim {env_rate / sim_rate:.2f})")
-    print(f"  target >= 2000 agent-steps/s: {'met' if env_rate >= 2000 else 'not met'}")
-    best, alone, share = 0.0, 0.0, 0.0
+    print("                        agent-steps/s: by wall clock   by CPU time")
+    print(f"  bare simulation       {sim_rate[0]:20.0f} {sim_rate[1]:13.0f}")
+    print(f"  ArenaParallelEnv      {env_rate[0]:20.0f} {env_rate[1]:13.0f}   "
+          f"(env/sim {env_rate[0] / sim_rate[0]:.2f} wall, {env_rate[1] / sim_rate[1]:.2f} CPU)")
+    print(f"  target >= 2000 agent-steps/s: {'met' if env_rate[0] >= 2000 else 'not met'} by the wall clock, "
+          f"{'met' if env_rate[1] >= 2000 else 'not met'} by CPU time")
+    alone, crowd, share = (0.0, 0.0), (0.0, 0.0), 0.0
     for _ in range(3):
-        alone = max(alone, bench_crowd(False, args.crowd_time)[0])
-        rtf, part = bench_crowd(True, args.crowd_time)
-        if rtf > best:
-            best, share = rtf, part
+        alone = tuple(map(max, alone, bench_crowd(False, args.crowd_time)[:2]))
+        wall, cpu, part = bench_crowd(True, args.crowd_time)
+        if cpu > crowd[1]:
+            share = part
+        crowd = (max(crowd[0], wall), max(crowd[1], cpu))
     print(f"crowd_200: 200 ORCA agents (20 Hz) + 10 robots with 360-beam lidars, {args.crowd_time:g} s")
-    print(f"  10 lidar robots alone RTF {alone:7.2f}")
-    print(f"  with the crowd        RTF {best:7.2f}   (x{best / alone:.2f} of alone; decisions {100 * share:.0f} % of the time)")
-    print(f"  target RTF >= 5: {'met' if best >= 5 else 'not met'}")
+    print("                        real-time factor: by wall clock   by CPU time")
+    print(f"  10 lidar robots alone {alone[0]:23.2f} {alone[1]:13.2f}")
+    print(f"  with the crowd        {crowd[0]:23.2f} {crowd[1]:13.2f}   "
+          f"(x{crowd[1] / alone[1]:.2f} of alone; decisions {100 * share:.0f} % of the CPU time)")
+    print(f"  target RTF >= 5: {'met' if crowd[0] >= 5 else 'not met'} by the wall clock, "
+          f"{'met' if crowd[1] >= 5 else 'not met'} by CPU time")
     return 0
 
 
