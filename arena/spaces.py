@@ -36,7 +36,7 @@ from .sensors.fov import Detections
 from .sensors.objects import Objects
 from .sensors.readings import Bump, Encoders, GPSFix, Heading, IMUReading, Range, Scan
 
-__all__ = ["Observer", "OBSERVERS", "observer_for", "drive_limits", "RobotObservation", "RobotAction", "BIG"]
+__all__ = ["Observer", "OBSERVERS", "GOAL", "observer_for", "drive_limits", "RobotObservation", "RobotAction", "BIG"]
 
 BIG = 1e9   # bound of unbounded quantities (finite, so Box stays well-behaved)
 
@@ -160,12 +160,34 @@ def drive_limits(drive) -> dict[str, float]:
     return limits
 
 
+def _goal_value(robot, sim):
+    """The robot's current goal (x, y), its last once all are reached, where it stands when
+    it has none."""
+    goal = robot.goal or (robot.goals[-1] if robot.goals else None)
+    x, y = goal if goal is not None else robot.pose[:2]
+    b = _xy_bound(sim)
+    return np.array([min(max(x, -b), b), min(max(y, -b), b)], dtype=np.float32)
+
+
+#: ``"goal"`` among the names observed (when no sensor has that name): the robot's current
+#: goal in world coordinates, ``Box(2)``; its reading is the robot itself
+GOAL = Observer(lambda robot, sim: _box([-_xy_bound(sim)] * 2, [_xy_bound(sim)] * 2), _goal_value)
+
+
 class RobotObservation:
     """The ``Dict`` observation of one robot's sensors (all, or the ``sensors`` named).
 
     ``space`` is its Gymnasium space; ``obs(sim)`` the observation now. The spaces are
     taken from the readings of the simulation given at construction (every sensor samples
-    at t = 0), so a reading type needs an entry in :data:`OBSERVERS`.
+    at t = 0), so a reading type needs an entry in :data:`OBSERVERS`. The name ``"goal"``
+    (unless a sensor has it) observes the robot's current goal (:data:`GOAL`), so a
+    learner sees the goal ``reset(options={"goal": ...})`` moved:
+
+    >>> import arena
+    >>> sim = arena.load("worlds/demo.yaml")
+    >>> goal = RobotObservation(sim, sim.robots[0].name, ["goal"])(sim)["goal"]
+    >>> [round(v, 4) for v in goal.tolist()], sim.robots[0].goal
+    ([11.2, 6.8], (11.2, 6.8))
     """
 
     def __init__(self, sim: Any, robot: str, sensors: Sequence[str] | None = None, file: str | None = None) -> None:
@@ -174,19 +196,29 @@ class RobotObservation:
         by_name = {s.name: s for s in agent.sensors}
         chosen = list(sensors) if sensors is not None else list(by_name)
         self.observers: dict[str, Observer] = {}
+        self._goal = "goal" in chosen and "goal" not in by_name
         for name in chosen:
+            if name == "goal" and self._goal:
+                self.observers[name] = GOAL
+                continue
             if name not in by_name:
                 raise ConfigError(f"robot {robot!r} has no sensor named {name!r} "
-                                  f"(it has: {', '.join(by_name) or 'none'})", file=file)
+                                  f"(it has: {', '.join(by_name) or 'none'}; or 'goal')", file=file)
             observer = observer_for(by_name[name].reading)
             if observer is None:
                 raise ValueError(f"sensor {name!r}: reading type {type(by_name[name].reading).__name__} "
                                  "has no observation space (add it to arena.spaces.OBSERVERS)")
             self.observers[name] = observer
-        self.space = spaces.Dict({name: obs.space(by_name[name].reading, sim) for name, obs in self.observers.items()})
+        readings = {n: sensor.reading for n, sensor in by_name.items()}
+        if self._goal:
+            readings["goal"] = agent
+        self.space = spaces.Dict({name: obs.space(readings[name], sim) for name, obs in self.observers.items()})
 
     def __call__(self, sim: Any) -> dict[str, np.ndarray]:
-        readings = {s.name: s.reading for s in sim.robot(self.robot).sensors}
+        robot = sim.robot(self.robot)
+        readings = {s.name: s.reading for s in robot.sensors}
+        if self._goal:
+            readings["goal"] = robot
         return {name: obs.value(readings[name], sim) for name, obs in self.observers.items()}
 
 

@@ -14,7 +14,7 @@ import warnings
 import numpy as np
 import pytest
 
-pytest.importorskip("gymnasium")
+gymnasium = pytest.importorskip("gymnasium")
 pettingzoo = pytest.importorskip("pettingzoo")
 
 from gymnasium.utils.env_checker import check_env  # noqa: E402
@@ -99,13 +99,27 @@ def test_an_eliminated_robot_leaves_the_agents():
     assert infos["east"]["reason"]
 
 
+class GoalPerEpisode(gymnasium.Wrapper):
+    """A new goal every episode, drawn from the reset's seed, through ``reset(options=...)``."""
+
+    def reset(self, *, seed=None, options=None):
+        rng = np.random.default_rng(seed)
+        goal = [float(rng.uniform(2.0, 5.5)), float(rng.uniform(0.5, 2.5))]
+        return self.env.reset(seed=seed, options={**(options or {}), "goal": goal})
+
+
 def test_gym_check_env_with_options_that_move_the_goal(goal_file):
-    env = ArenaEnv(goal_file, reward=["progress_to_goal", "reach_goal"])
+    env = ArenaEnv(goal_file, observation=["pose", "goal"], reward=["progress_to_goal", "reach_goal"])
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         check_env(env, skip_render_check=True)
-    env.reset(seed=1, options={"goal": [1, 3]})
-    assert env.sim.robot("agent").goal == (1.0, 3.0)
+        check_env(GoalPerEpisode(ArenaEnv(goal_file, observation=["pose", "goal"])), skip_render_check=True)
+    obs, _ = env.reset(seed=1)
+    assert obs["goal"].tolist() == [5.0, 1.0]
+    obs, _ = env.reset(seed=1, options={"goal": [1, 3]})
+    assert env.sim.robot("agent").goal == (1.0, 3.0) and obs["goal"].tolist() == [1.0, 3.0]
+    goals = {tuple(GoalPerEpisode(env).reset(seed=s)[0]["goal"].tolist()) for s in range(5)}
+    assert len(goals) == 5 and all(env.observation_space["goal"].contains(np.array(g, np.float32)) for g in goals)
     # drive straight up at the new goal: progress is the distance covered towards it
     obs, reward, *_ = env.step(np.array([1.0, 0.0]))   # heading 0: moving along x first
     env.reset(seed=1, options={"goal": [1, 3], "pose": [1, 1, 90]})
@@ -172,7 +186,7 @@ def test_one_seed_is_one_episode_across_the_gym_and_pettingzoo_apis(tmp_path):
     options = {"goal": [5, 3]}
 
     def gym_run(seed):
-        env = ArenaEnv(path)
+        env = ArenaEnv(path, observation=["pose", "lidar", "goal"])
         obs, _ = env.reset(seed=seed, options=options)
         out, rewards = [obs], []
         for a in actions:
@@ -182,7 +196,7 @@ def test_one_seed_is_one_episode_across_the_gym_and_pettingzoo_apis(tmp_path):
         return out, rewards
 
     def pz_run(seed):
-        env = ArenaParallelEnv(path)
+        env = ArenaParallelEnv(path, observation=["pose", "lidar", "goal"])
         obs, _ = env.reset(seed=seed, options={"robots": {"agent": options}})
         out, rewards = [obs["agent"]], []
         for a in actions:
@@ -196,6 +210,7 @@ def test_one_seed_is_one_episode_across_the_gym_and_pettingzoo_apis(tmp_path):
     for g, p in zip(g_obs, p_obs):
         assert g.keys() == p.keys() and all(np.array_equal(g[k], p[k]) for k in g)
     assert g_rew == p_rew and any(g_rew)
+    assert p_obs[0]["goal"].tolist() == [5.0, 3.0]
     other, _ = pz_run(8)
     assert not np.array_equal(other[0]["lidar"], p_obs[0]["lidar"])
 
