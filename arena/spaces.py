@@ -54,7 +54,9 @@ def _box(low, high) -> spaces.Box:
 
 
 def _xy_bound(sim) -> float:
-    return 2.0 * max(sim.world.size)
+    """Bound of |x| and |y| in observations: twice the world's farthest edge from (0, 0)
+    (a world may lie anywhere, with its origin)."""
+    return 2.0 * max(abs(v) for v in sim.world.bounds)
 
 
 def _ranges(reading) -> np.ndarray:

@@ -274,3 +274,16 @@ def test_rgb_render_of_the_parallel_env():
     frame = env.render()
     assert frame.shape == (64, 96, 3) and frame.dtype == np.uint8 and frame.std() > 0
     assert env.state().shape == (2, 3) and math.isfinite(float(env.state().sum()))
+
+
+def test_positions_are_observed_unclipped_in_a_world_far_from_the_origin(tmp_path):
+    """A world whose rectangle starts at (100, -50): pose and goal observations keep their
+    world coordinates (the bounds follow the world's corners, not only its size)."""
+    path = tmp_path / "far.yaml"
+    path.write_text(GOAL_SCENARIO.replace("size: [6, 4]", "origin: [100, -50], size: [6, 4]")
+                    .replace("center: [3, 3.5]", "center: [103, -46.5]").replace("pose: [1, 1, 0]", "pose: [101, -49, 0]")
+                    .replace("goal: [5, 1]", "goal: [105, -49]"))
+    env = ArenaEnv(str(path), observation=["pose", "goal"])
+    obs, _ = env.reset(seed=0)
+    assert obs["pose"].tolist() == [101.0, -49.0, 0.0] and obs["goal"].tolist() == [105.0, -49.0]
+    assert env.observation_space.contains(obs)
