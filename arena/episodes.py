@@ -24,10 +24,12 @@ from __future__ import annotations
 import difflib
 import warnings
 from dataclasses import replace
+from types import MappingProxyType
 from typing import Any, Mapping
 
 from .config.checks import check_placement
 from .config.generate import GENERATE_SCHEMA, GenerateSpec
+from .config.registry import SECTIONS
 from .config.scenario import ScenarioSpec
 from .config.schema import Ctx, Field, KeywordArgs, ListOf, Mapping as MappingSpec, Pose as PoseSpec, Vec
 from .errors import ConfigError
@@ -62,9 +64,26 @@ def _changes(values: Mapping[str, Any]) -> dict[str, Any]:
     return out
 
 
-def episode_spec(spec: ScenarioSpec, options: Mapping[str, Any] | None, robot: str | None = None) -> ScenarioSpec:
+def drawn(spec: ScenarioSpec, seed: int) -> ScenarioSpec:
+    """``spec`` with the sections that draw the scenario for a seed (``randomize:``) applied
+    for ``seed`` and removed, as :class:`~arena.sim.Simulation` would apply them first."""
+    prepared = {}
+    for name, section in spec.sections.items():
+        prepare = getattr(SECTIONS.get(name), "prepare", None)
+        if prepare is not None:
+            spec = prepare(section, spec, seed)
+            prepared[name] = True
+    if not prepared:
+        return spec
+    return replace(spec, sections=MappingProxyType({k: v for k, v in spec.sections.items() if k not in prepared}))
+
+
+def episode_spec(spec: ScenarioSpec, options: Mapping[str, Any] | None, robot: str | None = None,
+                 seed: int | None = None) -> ScenarioSpec:
     """The scenario of one episode: ``spec`` with ``options`` applied (``robot`` is the
-    robot that ``pose``/``goal``/``goals`` alone refer to)."""
+    robot that ``pose``/``goal``/``goals`` alone refer to). With ``seed``, a start or goal
+    given in the options wins over one a ``randomize:`` section draws: the section is drawn
+    for ``seed`` first (:func:`drawn`), then the options applied."""
     if not options:
         return spec
     ctx = Ctx(file="<reset options>", path="options")
@@ -86,6 +105,8 @@ def episode_spec(spec: ScenarioSpec, options: Mapping[str, Any] | None, robot: s
             raise ctx.child("robots", {}).error(f"no robot named {name!r}; the scenario has: {', '.join(names)}")
         more = _ROBOT.check(values, Ctx(file=ctx.file, path=f"options.robots.{name}"))
         per_robot.setdefault(name, {}).update(_changes({k: v for k, v in more.items() if v is not None}))
+    if per_robot and seed is not None:
+        spec = drawn(spec, seed)
     for name, changes in per_robot.items():
         spec = spec.with_robot(names.index(name), **changes)
     if checked["generate"] is not None:

@@ -140,7 +140,7 @@ class ArenaEnv(gymnasium.Env):
         ``robots``, ``generate``)."""
         super().reset(seed=seed)
         sim_seed = seed if seed is not None else int(self.np_random.integers(0, 2**31 - 1))
-        self.sim = self._new_sim(episode_spec(self._spec, options, robot=self.robot_name), sim_seed)
+        self.sim = self._new_sim(episode_spec(self._spec, options, robot=self.robot_name, seed=sim_seed), sim_seed)
         robot = self.sim.robot(self.robot_name)
         self._reward = make_reward(self._reward_spec, self.sim, robot)
         self._reward.reset(self.sim, robot)

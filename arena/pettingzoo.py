@@ -217,7 +217,7 @@ class ArenaParallelEnv(ParallelEnv):
             self._np_random, _ = seeding.np_random(seed)
         sim_seed = seed if seed is not None else int(self._np_random.integers(0, 2**31 - 1))
         own = self.possible_agents[0] if len(self._agents) == 1 and not self._agents[0].team else None
-        self.sim = self._new_sim(episode_spec(self._spec, options, robot=own), sim_seed)
+        self.sim = self._new_sim(episode_spec(self._spec, options, robot=own, seed=sim_seed), sim_seed)
         self._start_episode()
         observations = {a: self._observe(self._by_name[a]) for a in self.agents}
         return observations, {a: self._info(self._by_name[a]) for a in self.agents}

@@ -287,3 +287,20 @@ def test_positions_are_observed_unclipped_in_a_world_far_from_the_origin(tmp_pat
     obs, _ = env.reset(seed=0)
     assert obs["pose"].tolist() == [101.0, -49.0, 0.0] and obs["goal"].tolist() == [105.0, -49.0]
     assert env.observation_space.contains(obs)
+
+
+def test_reset_options_win_over_a_randomize_section(tmp_path):
+    """A scenario that draws start and goal per seed (``randomize:``): a goal given in the
+    options replaces the drawn goal, and the start is still the one drawn for that seed."""
+    path = tmp_path / "randomized.yaml"
+    path.write_text(GOAL_SCENARIO.replace("robots:", "randomize: {start: [0.5, 0.5, 2.5, 2.5], goal: [3.5, 0.5, 5.5, 2.5]}\nrobots:"))
+    env = ArenaEnv(str(path), observation=["pose", "goal"])
+    drawn = [env.reset(seed=s)[0] for s in (3, 4)]
+    assert drawn[0]["goal"].tolist() != drawn[1]["goal"].tolist()   # the section draws per seed
+    obs, _ = env.reset(seed=3, options={"goal": [1, 3]})
+    assert obs["goal"].tolist() == [1.0, 3.0] and env.sim.robot("agent").goal == (1.0, 3.0)
+    assert np.array_equal(obs["pose"], drawn[0]["pose"])
+    pz = ArenaParallelEnv(str(path), observation=["pose", "goal"])
+    obs, _ = pz.reset(seed=3, options={"robots": {"agent": {"pose": [1, 1, 90]}}})
+    assert obs["agent"]["pose"].tolist() == pytest.approx([1.0, 1.0, math.pi / 2])
+    assert np.array_equal(obs["agent"]["goal"], drawn[0]["goal"])   # the drawn goal stays
