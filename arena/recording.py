@@ -323,6 +323,12 @@ class RobotResult:
     trajectory_columns: tuple[str, ...] = ("t", "x", "y", "theta")
     #: a robot with several goals: ``((x, y), time reached or None)`` per goal, in order
     goals: tuple[tuple[tuple[float, float], float | None], ...] = ()
+    #: steps on which some limit cut the robot's command (:mod:`arena.drives.limits`) ...
+    clipped_steps: int = 0
+    #: ... each limit that acted: ``{limit: {"steps", "excess", "unit"}}`` (its largest excess)
+    max_excess: dict[str, dict[str, Any]] = field(default_factory=dict)
+    #: the steps the robot's drive ran
+    driven_steps: int = 0
 
     def to_dict(self) -> dict[str, Any]:
         out: dict[str, Any] = {
@@ -340,7 +346,19 @@ class RobotResult:
             out["score"] = self.score
         if self.goals:
             out["goals"] = [{"goal": [float(g[0]), float(g[1])], "t": t} for g, t in self.goals]
+        if self.clipped_steps:   # like reason and error: written when there is something to say
+            out["clipped_steps"] = self.clipped_steps
+            out["driven_steps"] = self.driven_steps
+            out["max_excess"] = {k: dict(v) for k, v in self.max_excess.items()}
         return out
+
+    def clipped_text(self) -> str:
+        """``-``, or the share of limited steps and the limit that acted most (for tables)."""
+        if not self.clipped_steps:
+            return "-"
+        name, worst = max(self.max_excess.items(), key=lambda kv: kv[1]["steps"])
+        share = 100.0 * self.clipped_steps / max(self.driven_steps, 1)
+        return f"{share:.1f} % {name} +{worst['excess']:.3g} {worst['unit']}"
 
 
 @dataclass
@@ -430,7 +448,9 @@ class RunResult:
             ttg = "-" if r.time_to_goal is None else f"{r.time_to_goal:.2f}"
             rows.append((name, r.status, ttg, f"{r.path_length:.2f}", str(r.collisions),
                          "({:.2f}, {:.2f}, {:.0f}°)".format(r.final_pose[0], r.final_pose[1],
-                                                            math.degrees(wrap_angle(r.final_pose[2])))))
+                                                            math.degrees(wrap_angle(r.final_pose[2]))),
+                         r.clipped_text()))
+
         return rows
 
 

@@ -3,7 +3,12 @@
 The body is moved by a kinematic *control body* joined to it by a PivotJoint and a
 GearJoint whose forces are capped at ``mass × max_accel`` (and ``moment ×
 max_angular_accel``): in free space the robot follows the drive's twist, walls stop it
-(no tunnelling, DESIGN §7) and it pushes movable objects and other robots.
+(no tunnelling, DESIGN §7) and it pushes movable objects and other robots. When the twist
+asks for more than those caps in free space the shortfall is counted in the drive's
+:class:`~arena.drives.limits.Limits` (``max_accel``, ``max_angular_accel``). With
+``drive.ideal`` the body takes the twist exactly (the book's discrete model, McGough eq. 3.3):
+its velocity is set each step while it touches nothing, and in contact the capped coupling
+acts, so walls and other bodies still hold it.
 """
 
 from __future__ import annotations
@@ -82,6 +87,11 @@ class Robot:
         world.shape_owner[self.shape] = ("robot", self.name)
 
         self.drive: Drive = DRIVES.get(model.drive.type)(model.drive)
+        self.ideal = self.drive.ideal
+        self.max_accel = model.max_accel
+        self.max_angular_accel = model.max_angular_accel
+        # the world-frame velocity last commanded with a step, when the body took it (inf: unknown)
+        self._last_wx, self._last_wy, self._last_w = math.inf, 0.0, 0.0
         self.sensors: list[Sensor] = [
             SENSORS.get(sensor.type)(sensor.name, sensor.params, rng)
             for sensor, rng in zip(model.sensors, sensor_rngs)
@@ -117,19 +127,69 @@ class Robot:
     def running(self) -> bool:
         return self.status == "running"
 
-    def apply_twist(self, vx: float, vy: float, omega: float) -> None:
-        """Drive the control body with a body-frame twist."""
+    def apply_twist(self, vx: float, vy: float, omega: float, dt: float | None = None) -> None:
+        """Drive the control body with a body-frame twist.
+
+        ``dt``: the twist is the drive's for a step of ``dt`` seconds: with ``drive.ideal``
+        the body takes it exactly, otherwise a twist beyond what ``max_accel`` and
+        ``max_angular_accel`` reach in ``dt`` is counted as limited. ``None`` (a halt): neither.
+        """
         if _cp is not None:
-            th = _get_angle(self.body._body)
-            c, s = math.cos(th), math.sin(th)
-            control = self.control_body._body
-            _set_vel(control, (c * vx - s * vy, s * vx + c * vy))
-            _set_angvel(control, omega)
-            return
-        th = self.body.angle
+            body = self.body._body
+            th = _get_angle(body)
+        else:
+            th = self.body.angle
         c, s = math.cos(th), math.sin(th)
-        self.control_body.velocity = (c * vx - s * vy, s * vx + c * vy)
-        self.control_body.angular_velocity = omega
+        wx, wy = c * vx - s * vy, s * vx + c * vy
+        if _cp is not None:
+            control = self.control_body._body
+            _set_vel(control, (wx, wy))
+            _set_angvel(control, omega)
+        else:
+            self.control_body.velocity = (wx, wy)
+            self.control_body.angular_velocity = omega
+        if dt is None:
+            self._last_wx = math.inf
+        elif self.ideal:
+            # free space: the body takes the twist exactly; in contact the force-capped
+            # coupling acts, so what it touches holds it (a set velocity would push through)
+            if not self._touching():
+                self.body.velocity = (wx, wy)
+                self.body.angular_velocity = omega
+        else:
+            # A body that took the last step's command moves at it: the change is measured
+            # from it (reading the body's velocity through pymunk costs about a microsecond).
+            dvx, dvy, dw = wx - self._last_wx, wy - self._last_wy, omega - self._last_w
+            self._last_wx, self._last_wy, self._last_w = wx, wy, omega
+            cap = self.max_accel * dt
+            if dvx * dvx + dvy * dvy > cap * cap or abs(dw) > self.max_angular_accel * dt:
+                self._check_accel(wx, wy, omega, dt)
+
+    def _check_accel(self, wx: float, wy: float, omega: float, dt: float) -> None:
+        """Count a velocity change the body's force caps cannot make in one step, in free
+        space (a body in contact is held by what it touches, not by its caps)."""
+        cap, cap_w = self.max_accel * dt, self.max_angular_accel * dt
+        v = self.body.velocity
+        dvx, dvy, dw = wx - v.x, wy - v.y, omega - self.body.angular_velocity
+        dv2 = dvx * dvx + dvy * dvy
+        over = dv2 > cap * cap * (1.0 + 1e-9) + 1e-18
+        over_w = abs(dw) > cap_w * (1.0 + 1e-9) + 1e-12
+        if not (over or over_w):
+            return
+        self._last_wx = math.inf   # the body lags its command: measure from its velocity next step
+        if self._touching():
+            return
+        limits = self.drive.limits
+        if over:
+            limits.hit("max_accel", math.sqrt(dv2) / dt - self.max_accel, "m/s^2")
+        if over_w:
+            limits.hit("max_angular_accel", abs(dw) / dt - self.max_angular_accel, "rad/s^2")
+
+    def _touching(self) -> bool:
+        """Whether the body is in contact with anything (after the last physics step)."""
+        found: list[bool] = []
+        self.body.each_arbiter(lambda arbiter: found.append(True))
+        return bool(found)
 
     def halt(self) -> None:
         self.drive.stop()

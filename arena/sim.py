@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 import time
 import traceback
+import warnings
 from pathlib import Path
 from typing import Any, Callable
 
@@ -30,6 +31,7 @@ from .behaviors.movers import Movers
 from .config.registry import SECTIONS
 from .config.robot import ControllerRef
 from .config.scenario import ScenarioSpec, load_scenario, load_scenario_text, scenario_from_dict
+from .drives.limits import LimitWarning
 from .controller import STATUSES, Controller, Done, FunctionController, Observation, RobotInfo, load_controller
 from .errors import ControllerError
 from .recording import RobotResult, RunResult, SensorLog, Trajectory
@@ -80,6 +82,7 @@ class Simulation:
         self.finished = False
         self.wall_time = 0.0
         self.teleop: dict[str, Any] = {}   # robot name -> command overriding its controller (live view)
+        self._warned: set[str] = set()     # robots already warned about their limited commands
 
         robot_seeds = np.random.SeedSequence(self.seed).spawn(len(scenario.robots))
         self.robots: list[Robot] = []
@@ -267,7 +270,7 @@ class Simulation:
             elif robot.controller is not None and steps % robot.controller_period == 0:
                 self._run_controller(robot)
             if robot.status == "running":
-                robot.apply_twist(*robot.drive.update(dt))
+                robot.apply_twist(*robot.drive.update(dt), dt)
         if self.substeps == 1:
             self.world.space.step(dt)
         else:
@@ -318,7 +321,17 @@ class Simulation:
         while self.running:
             self.step()
         self.wall_time += time.perf_counter() - start
+        self.warn_limits()
         return self.result()
+
+    def warn_limits(self) -> None:
+        """Warn (:class:`~arena.drives.limits.LimitWarning`, once per robot and run) about each
+        robot whose commands were limited on more than 1 % of its steps, naming the limits."""
+        for robot in self.robots:
+            text = robot.drive.limits.warning(robot.name)
+            if text is not None and robot.name not in self._warned:
+                self._warned.add(robot.name)
+                warnings.warn(LimitWarning(text), stacklevel=3)
 
     def result(self) -> RunResult:
         robots = {}
@@ -328,7 +341,9 @@ class Simulation:
                 collisions=r.collisions, final_pose=tuple(float(v) for v in r.pose),
                 trajectory=self.trajectories[r.name].array(), reason=r.reason, error=r.error,
                 score=self.scores.get(r.name), trajectory_columns=("t", "x", "y", "theta", *r.drive.state_columns),
-                goals=tuple(zip(r.goals, r.goal_times)) if len(r.goals) > 1 else ())
+                goals=tuple(zip(r.goals, r.goal_times)) if len(r.goals) > 1 else (),
+                clipped_steps=r.drive.limits.clipped_steps, max_excess=r.drive.limits.summary(),
+                driven_steps=r.drive.limits.steps)
         return RunResult(scenario=self.name, seed=self.seed, sim_time=round(self.t, 9),
                          wall_time=self.wall_time, steps=self.steps, robots=robots,
                          events=list(self.events), scores=dict(self.scores), ranking=list(self.ranking),

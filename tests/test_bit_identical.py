@@ -279,15 +279,18 @@ def _self_fingerprint(name: str) -> str:
 # not): demo.yaml (Sequence now runs its Figure8 at the Figure8's 50 Hz, not every step),
 # bitmap_room.yaml (GotoPID is the one-point Waypoints controller, steering through
 # steer_twist) and ackermann_figure8.yaml (Figure8 is PathIK and adds a `path` event; its
-# trajectory bytes are unchanged).
+# trajectory bytes are unchanged). Regenerated again when the result gained each robot's
+# limited-command report (clipped_steps, driven_steps, max_excess; written only for a robot
+# some limit acted on): the cases whose robots were limited changed only by those keys, and
+# hashing the results without them gives the previous values (the engine did not move a bit).
 GOLDEN_SELF: dict[str, tuple[str, str]] = {
-    'all_sensors': ('e3b0c44298fc', '08469e0ba210a9dd'),
-    'bench_core_1': ('372c43304bd1', 'f5f02742d894d819'),
-    'bench_core_100': ('372c43304bd1', '17a967aa335b708e'),
-    'bench_gym': ('f5b11e9ea513', '7885d4c47620db3a'),
+    'all_sensors': ('e3b0c44298fc', '806c57a0913027d2'),
+    'bench_core_1': ('372c43304bd1', '6fa8c8b2b563bdff'),
+    'bench_core_100': ('372c43304bd1', '0542fff1ab043e92'),
+    'bench_gym': ('f5b11e9ea513', 'f73876e7e7cb36cb'),
 }
 GOLDEN_FILES: dict[str, tuple[str, str]] = {
-    'worlds/demo.yaml': ('83e7c74912e6', 'b30fcf8c30dc1fc9'),
+    'worlds/demo.yaml': ('83e7c74912e6', '3eb4323d16dc907f'),
     'worlds/bitmap_room.yaml': ('1185c1a5f0f7', '112a910390bb8974'),
     'worlds/drives/ackermann_figure8.yaml': ('ab943b4fa96d', 'c2d631d92713fae4'),
     'worlds/drives/ackermann_three_point.yaml': ('c45086d18875', '8568413f6445dc72'),

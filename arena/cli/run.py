@@ -114,7 +114,8 @@ class Run(Command):
             print(f"video: {args.video}")
         print(f"{result.scenario}  seed {result.seed}  t={result.sim_time:.2f}s  steps {result.steps}  "
               f"wall {result.wall_time:.2f}s  (x{result.sim_time / max(result.wall_time, 1e-9):.0f} real time)")
-        print_table(("robot", "status", "time_to_goal", "path", "collisions", "final pose"), result.summary_rows())
+        print_table(("robot", "status", "time_to_goal", "path", "collisions", "final pose", "clipped"),
+                    result.summary_rows())
         if result.ranking:
             print("ranking: " + " > ".join(result.ranking))
         if result.scores:

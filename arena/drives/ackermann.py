@@ -96,7 +96,8 @@ class AckermannDrive(Drive):
         self.track = params["track"]
         self.wheelbase = params["wheelbase"]
         self.max_steer = params["max_steer"]
-        self.max_steer_rate = params["max_steer_rate"]
+        # ideal kinematics: the steering takes its target at once
+        self.max_steer_rate = math.inf if self.ideal else params["max_steer_rate"]
         self.rear_x = params["rear_axle_x"]
         self.steer = 0.0
         self.steer_target = 0.0
@@ -111,6 +112,9 @@ class AckermannDrive(Drive):
         if isinstance(command, Twist):
             v, omega, ok = feasible_ackermann_twist(command.v, command.omega, self.wheelbase, self.max_steer)
             self.twist_feasible = ok and command.vy == 0.0
+            if not ok:   # the turn needs a steering angle beyond max_steer
+                need = math.atan2(self.wheelbase * abs(command.omega), abs(command.v))
+                self.clipped("max_steer", math.degrees(need - self.max_steer), "deg")
             if v != 0.0:
                 self.steer_target = math.atan(self.wheelbase * omega / v)
             return [v / self.r]
@@ -118,6 +122,8 @@ class AckermannDrive(Drive):
         self.twist_feasible = True
         if not math.isfinite(steer):
             raise ControllerError(f"ackermann drive: command {command!r} has a non-finite steer")
+        if abs(steer) > self.max_steer:
+            self.clipped("max_steer", math.degrees(abs(steer) - self.max_steer), "deg")
         self.steer_target = max(-self.max_steer, min(self.max_steer, steer))
         return [float(command.speed)]
 
@@ -133,7 +139,10 @@ class AckermannDrive(Drive):
     def advance(self, speeds: list[float], dt: float) -> tuple[float, float, float]:
         # the steering follows its target at the rate limit, then carries the body
         step = self.max_steer_rate * dt
-        self.steer += max(-step, min(step, self.steer_target - self.steer))
+        gap = self.steer_target - self.steer
+        if abs(gap) > step:
+            self.limits.hit("max_steer_rate", math.degrees(abs(gap) / dt - self.max_steer_rate), "deg/s")
+        self.steer += max(-step, min(step, gap))
         return self.twist(speeds)
 
     def wheel_model(self) -> tuple[list, list[float]]:

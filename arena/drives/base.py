@@ -34,13 +34,24 @@ from typing import Any, ClassVar, Sequence
 
 import numpy as np
 
-from ..config.schema import Field, Number
+from ..config.schema import Bool, Field, Mapping, Number
 from ..controller import Twist
 from ..errors import ControllerError
 from ..kinematics import general_fk
+from .limits import Limits
 from .memo import same_state
 
-__all__ = ["Drive", "common_fields"]
+__all__ = ["Drive", "common_fields", "NOISE_DEFAULT"]
+
+#: ``drive.noise`` off: no wheel speed noise, no slip
+NOISE_DEFAULT = {"sigma": 0.0, "slip": 0.0}
+
+NOISE = Mapping({
+    "sigma": Field(Number(ge=0), 0.0, "[rad/s] standard deviation of Gaussian noise added to each wheel's "
+                                      "speed every step (McGough §3.13)"),
+    "slip": Field(Number(ge=0, lt=1), 0.0, "relative standard deviation of each wheel's delivered speed: "
+                                           "the wheel turns at (1 + e) times its speed, e ~ N(0, slip^2)"),
+}, name="drive noise")
 
 
 def _frozen(values: list[float]) -> np.ndarray:
@@ -55,6 +66,10 @@ def common_fields() -> dict[str, Field]:
         "max_wheel_speed": Field(Number(gt=0), 20.0, "[rad/s] wheel speed limit"),
         "max_wheel_accel": Field(Number(gt=0, allow_inf=True), float("inf"),
                                  "[rad/s^2] wheel acceleration limit (inf: none)"),
+        "ideal": Field(Bool(), False, "the book's discrete kinematics: wheels and steering take their "
+                                      "targets at once and the body moves with the drive's twist exactly "
+                                      "(no acceleration limits); contacts still act"),
+        "noise": Field(NOISE, dict(NOISE_DEFAULT), "{sigma, slip}: actuator noise on the wheel speeds"),
     }
 
 
@@ -81,7 +96,21 @@ class Drive:
         self.params = params
         n = len(self.wheel_names)
         self.max_wheel_speed = float(params["max_wheel_speed"])
-        self.max_wheel_accel = float(params.get("max_wheel_accel", float("inf")))
+        #: ideal kinematics (``drive.ideal``): no acceleration or rate limit acts; the robot
+        #: sets its body's velocity to the twist
+        self.ideal = bool(params.get("ideal", False))
+        self.max_wheel_accel = (float("inf") if self.ideal
+                                else float(params.get("max_wheel_accel", float("inf"))))
+        noise = params.get("noise") or NOISE_DEFAULT
+        self.noise_sigma = float(noise["sigma"])
+        self.noise_slip = float(noise["slip"])
+        self._noisy = self.noise_sigma > 0.0 or self.noise_slip > 0.0
+        #: the drive's random stream (the simulation gives each robot's drive its own)
+        self.rng: np.random.Generator | None = None
+        #: which limits cut the commands, on how many steps (:class:`~arena.drives.limits.Limits`)
+        self.limits = Limits()
+        self._clips: list[tuple[str, float, str]] = []     # limits hit by the command being turned
+        self._target_clips: tuple = ()   # ... and those of the targets in effect, hit every step
         self._n = n
         self._speeds: list[float] = [0.0] * n     # wheel speeds [rad/s]
         self._angles: list[float] = [0.0] * n     # integrated wheel angles [rad]
@@ -93,12 +122,13 @@ class Drive:
         self._held: Twist | None = None   # a Twist to turn into targets again each step
         self._fresh = False               # a command arrived since the last update
         # the last command, and what it gave when it was a fixed point (repeated, it changed
-        # no state): (state_key, max_wheel_speed, limited targets, twist_feasible)
+        # no state): (state_key, max_wheel_speed, limited targets, twist_feasible, limits hit)
         self._last_command: Any = None
         self._commanded: tuple | None = None
         # fixed wheels with no acceleration limit move with the twist of their targets alone:
         # while the targets are the very list of the last step, so are the speeds and the twist
-        self._steady = type(self).advance is Drive.advance and not math.isfinite(self.max_wheel_accel)
+        self._steady = (type(self).advance is Drive.advance and not math.isfinite(self.max_wheel_accel)
+                        and not self._noisy)
         self._last_target: list[float] | None = None
 
     # the contract (override) ---------------------------------------------------------------
@@ -189,12 +219,16 @@ class Drive:
         memo = self._commanded
         state = self.state_key() if repeat else None
         if repeat and memo is not None and same_state(state, memo[0]) and memo[1] == self.max_wheel_speed:
-            self._target, self.twist_feasible = memo[2], memo[3]
+            self._target, self.twist_feasible, self._target_clips = memo[2], memo[3], memo[4]
         else:
+            if self._clips:
+                self._clips = []
             self._target = self._limited(command)
+            self._target_clips = tuple(self._clips)
             # only a fixed point is remembered: given in that state, the command changed nothing
             after = self.state_key() if repeat else None
-            self._commanded = ((after, self.max_wheel_speed, self._target, self.twist_feasible)
+            self._commanded = ((after, self.max_wheel_speed, self._target, self.twist_feasible,
+                                self._target_clips)
                                if repeat and same_state(after, state) else None)
         self._held = command if self.retarget_twist and isinstance(command, Twist) else None
         self._fresh = True
@@ -209,34 +243,61 @@ class Drive:
         peak = float(max(map(abs, values), default=0.0))
         if peak > self.max_wheel_speed:
             # Scale every wheel by one factor: the path curvature is kept, only speed drops.
+            self.clipped("max_wheel_speed", peak - self.max_wheel_speed, "rad/s")
             scale = self.max_wheel_speed / peak
             values = [v * scale for v in values]
         return values
 
+    def clipped(self, limit: str, excess: float, unit: str) -> None:
+        """Called by :meth:`targets` when a limit cuts the command being turned into targets
+        (``excess``: how far over, in ``unit``): it counts on every step those targets hold."""
+        self._clips.append((limit, float(excess), unit))
+
     def stop(self) -> None:
         self._target = [0.0] * self._n
+        self._target_clips = ()
         self._held = None
         self._last_command = self._commanded = None
 
     def update(self, dt: float) -> tuple[float, float, float]:
         """Advance one physics step; returns the body-frame twist ``(vx, vy, omega)``."""
+        limits = self.limits
+        limits.steps += 1
         if self._held is not None and not self._fresh:
             self.command(self._held)
         self._fresh = False
         target = self._target
+        for clip in self._target_clips:
+            limits.hit(*clip)
         if self._steady and target is self._last_target:
             self._angles = [a + w * dt for a, w in zip(self._angles, self._speeds)]
             return self.velocity
         if math.isfinite(self.max_wheel_accel):
             step = self.max_wheel_accel * dt
+            speeds = self._speeds
+            gap = max([abs(t - w) for w, t in zip(speeds, target)], default=0.0)
+            if gap > step:
+                limits.hit("max_wheel_accel", gap / dt - self.max_wheel_accel, "rad/s^2")
             # elementwise as np.clip(target - speeds, -step, step) was: the same floats
-            self._speeds = [w + max(-step, min(step, t - w)) for w, t in zip(self._speeds, target)]
+            self._speeds = [w + max(-step, min(step, t - w)) for w, t in zip(speeds, target)]
         else:
             self._speeds = list(target)
-        self.velocity = self.advance(self._speeds, dt)
+        # the wheels deliver their speeds with the actuator noise, if any (McGough §3.13)
+        delivered = self._delivered(self._speeds) if self._noisy else self._speeds
+        self.velocity = self.advance(delivered, dt)
         self._last_target = target
-        self._angles = [a + w * dt for a, w in zip(self._angles, self._speeds)]
+        self._angles = [a + w * dt for a, w in zip(self._angles, delivered)]
         return self.velocity
+
+    def _delivered(self, speeds: list[float]) -> list[float]:
+        """The wheel speeds the wheels deliver this step: ``(1 + slip·e1) w + sigma·e2`` with
+        ``e1, e2 ~ N(0, 1)`` per wheel from the drive's own stream (always ``2 n`` draws, so
+        the stream does not depend on the speeds)."""
+        if self.rng is None:
+            self.rng = np.random.default_rng(0)
+        e = self.rng.standard_normal(2 * self._n).tolist()
+        n, sigma, slip = self._n, self.noise_sigma, self.noise_slip
+        return [w * (1.0 + slip * e[i]) + sigma * e[n + i] for i, w in enumerate(speeds)]
 
     # the contract, as arrays (for callers outside the step loop) ----------------------------
     def twist_to_wheels(self, twist: Twist) -> np.ndarray:

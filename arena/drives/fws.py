@@ -123,6 +123,7 @@ class FWSDrive(Drive):
             vx, vy = vx0 - om * hy, vy0 + om * hx                 # the hinge's velocity
             target = wrap_half(math.atan2(vy, vx)) if (vx or vy) else angle
             if abs(target) > self.max_axle:
+                self.clipped("max_axle", math.degrees(abs(target) - self.max_axle), "deg")
                 target = math.copysign(self.max_axle, target)
                 feasible = False
             errs.append(wrap_half(target - angle))
@@ -182,7 +183,10 @@ class FWSDrive(Drive):
         for i, rate in enumerate(rates):
             if rate:
                 # the mechanical stop holds an axle at the limit
-                self.axles[i] = max(-self.max_axle, min(self.max_axle, self.axles[i] + rate * dt))
+                angle = self.axles[i] + rate * dt
+                if abs(angle) > self.max_axle:
+                    self.limits.hit("max_axle", math.degrees(abs(angle) - self.max_axle), "deg")
+                self.axles[i] = max(-self.max_axle, min(self.max_axle, angle))
         return twist
 
     def wheel_model(self) -> tuple[list, list[float]]:
