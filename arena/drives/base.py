@@ -102,9 +102,9 @@ class Drive:
         self.max_wheel_accel = (float("inf") if self.ideal
                                 else float(params.get("max_wheel_accel", float("inf"))))
         noise = params.get("noise") or NOISE_DEFAULT
-        self.noise_sigma = float(noise["sigma"])
-        self.noise_slip = float(noise["slip"])
-        self._noisy = self.noise_sigma > 0.0 or self.noise_slip > 0.0
+        self.noise_sigma = self.noise_slip = 0.0
+        self._noisy = False
+        self.set_noise(float(noise["sigma"]), float(noise["slip"]))
         #: the drive's random stream (the simulation gives each robot's drive its own)
         self.rng: np.random.Generator | None = None
         #: which limits cut the commands, on how many steps (:class:`~arena.drives.limits.Limits`)
@@ -127,9 +127,22 @@ class Drive:
         self._commanded: tuple | None = None
         # fixed wheels with no acceleration limit move with the twist of their targets alone:
         # while the targets are the very list of the last step, so are the speeds and the twist
+        self._last_target: list[float] | None = None
+        self._steady = False
+        self._set_steady()
+
+    def _set_steady(self) -> None:
         self._steady = (type(self).advance is Drive.advance and not math.isfinite(self.max_wheel_accel)
                         and not self._noisy)
-        self._last_target: list[float] | None = None
+
+    def set_noise(self, sigma: float, slip: float = 0.0) -> None:
+        """Set the actuator noise (``drive.noise``): ``sigma`` [rad/s] added to each wheel's
+        speed and ``slip``, the relative spread of what it delivers; ``0, 0``: none (the
+        noise-free run of a noise study)."""
+        self.noise_sigma, self.noise_slip = float(sigma), float(slip)
+        self._noisy = self.noise_sigma > 0.0 or self.noise_slip > 0.0
+        if hasattr(self, "_last_target"):
+            self._set_steady()
 
     # the contract (override) ---------------------------------------------------------------
     def targets(self, command: Any) -> list[float]:

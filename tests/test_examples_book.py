@@ -1,0 +1,104 @@
+"""The book's exercises in ``examples/book/``, each checked against the book's closed form.
+
+Every script is imported from its file and its ``solve()`` compared with the answer the
+book gives (cited per test); its ``main()`` prints that comparison.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import math
+import subprocess
+import sys
+from pathlib import Path
+from types import ModuleType
+
+import numpy as np
+import pytest
+
+BOOK = Path(__file__).resolve().parent.parent / "examples" / "book"
+
+
+def example(name: str) -> ModuleType:
+    spec = importlib.util.spec_from_file_location(f"book_{name}", BOOK / f"{name}.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)  # type: ignore[union-attr]
+    return mod
+
+
+def test_ddstep_tables_section_3_12_1(capsys) -> None:
+    """§3.12.1: the printed tables of ``ddstep`` (r = 1, L = 6, Δt = 0.1 from (1, 2, 0.7))."""
+    mod = example("ch3_ddstep")
+    got = mod.solve()
+    # the book's last rows: 10 steps of 2 rad/s, and of w1 = 0.1 + 2t, w2 = 0.1
+    assert got["constant"][-1][1:] == pytest.approx((2.52968437457, 3.28843537448, 0.7), abs=1e-9)
+    assert got["ramp"][-1][1:] == pytest.approx((1.40976195869, 2.36670305715, 0.775), abs=1e-9)
+    # and every row is the closed form of eq. 3.3 iterated
+    x, y, q = 1.0, 2.0, 0.7
+    for k, row in enumerate(got["ramp"]):
+        w1, w2 = 0.1 + 2 * 0.1 * k, 0.1
+        x, y, q = x + 0.05 * (w1 + w2) * math.cos(q), y + 0.05 * (w1 + w2) * math.sin(q), q + 0.1 / 12 * (w1 - w2)
+        assert row[1:] == pytest.approx((x, y, q), abs=1e-12)
+    mod.main()
+    assert "largest difference" in capsys.readouterr().out
+
+
+def test_square_problem_3_15_16(capsys) -> None:
+    """§3.15 #16: wheels 1 rad/s for 10 s per edge, ±Lω/r for a quarter turn: the corners."""
+    mod = example("ch3_square")
+    got = mod.solve()
+    assert got["status"] == "done"
+    for corner, want in zip(got["corners"], [(10, 0), (10, 10), (0, 10), (0, 0)]):
+        assert corner == pytest.approx(want, abs=1e-9)
+    assert got["final_pose"][2] == pytest.approx(2 * math.pi, abs=1e-9)
+    mod.main()
+    assert "corner book (10.0, 10.0)" in capsys.readouterr().out
+
+
+def test_noise_study_section_3_13_and_problem_5_8_5(tmp_path: Path) -> None:
+    """§3.13 / §5.8 #5: σ = 0.3 rad/s, 100 runs: the noise-free end near (0.5, 0.6) m (the
+    book's [50, 60] cm), the end points' covariance that of the linearised eq. 3.3, and the
+    95 % ellipse around about 95 % of them."""
+    mod = example("ch3_noise")
+    study = mod.solve()
+    end, theory = mod.linear_covariance()
+    assert study.nominal_end == pytest.approx(tuple(end), abs=1e-9)
+    assert np.hypot(end[0] - 0.5, end[1] - 0.6) < 0.02
+    evals_s, evals_t = np.linalg.eigvalsh(study.cov), np.linalg.eigvalsh(theory)
+    assert evals_s == pytest.approx(evals_t, rel=0.35)      # 100 samples: ~14 % standard error
+    assert 0.88 <= study.ellipse(0.95).contains(study.points).mean() <= 1.0
+    assert len(study.seeds) == 100 and len(set(map(tuple, study.points))) == 100
+
+
+def test_mecanum_path_problem_5_8_4() -> None:
+    """§5.8 #4: eq. 5.5 iterated (Δt = 0.05, 200 steps) for the given wheel rotations."""
+    mod = example("ch5_mecanum")
+    got = mod.solve()
+    r, l1, l2, dt = 0.08, 0.30, 0.20, 0.05
+    x = y = q = 0.0
+    for i in range(200):
+        t = i * dt
+        w1, w2, w3, w4 = 0.75 * math.cos(t / 3), 1.5 * math.cos(t / 3), -1.0, 0.5
+        vx, vy = r / 4 * (w1 + w2 + w3 + w4), r / 4 * (-w1 + w2 + w3 - w4)
+        om = r / (4 * (l1 + l2)) * (-w1 + w2 - w3 + w4)
+        x, y, q = x + dt * (vx * math.cos(q) - vy * math.sin(q)), y + dt * (vx * math.sin(q) + vy * math.cos(q)), q + dt * om
+        assert got[i + 1] == pytest.approx((x, y, q), abs=1e-9)
+
+
+def test_ddd_and_fws_radii_sections_13_5_and_13_6(capsys) -> None:
+    """§13.5: r = d / (2 sin θ); §13.6: r̄ = d (1/(4 sin θ1) + 1/(4 sin θ2))."""
+    mod = example("ch13_radii")
+    got = mod.solve()
+    a, b = got["ddd"], got["fws"]
+    assert a["beta"] == pytest.approx(-a["theta"], abs=1e-9) and 0.1 < a["theta"] < 0.4
+    assert a["arena"] == pytest.approx(0.25 / math.sin(a["theta"]), rel=1e-4)
+    assert b["theta1"] > b["theta2"] > 0.1
+    assert b["arena"] == pytest.approx(0.1 * (1 / math.sin(b["theta1"]) + 1 / math.sin(b["theta2"])), rel=1e-4)
+    mod.main()
+    assert "rel. diff" in capsys.readouterr().out
+
+
+def test_an_example_runs_as_a_script() -> None:
+    out = subprocess.run([sys.executable, str(BOOK / "ch5_mecanum.py")], capture_output=True, text=True,
+                         timeout=300, check=True).stdout
+    assert "largest difference over the path" in out
