@@ -102,3 +102,62 @@ def test_an_example_runs_as_a_script() -> None:
     out = subprocess.run([sys.executable, str(BOOK / "ch5_mecanum.py")], capture_output=True, text=True,
                          timeout=300, check=True).stdout
     assert "largest difference over the path" in out
+
+
+def test_p_control_through_points_problems_10_2_1_and_2() -> None:
+    """§10.2 #1 and #2: through (0,0), (1,1), (2,0), (3,−1) and twelve points of a figure 8,
+    P control on the heading with ramps: every point passed within reach, a stop at the last."""
+    mod = example("ch10_points")
+    for name, got in mod.solve().items():
+        assert got["status"] == "done", name
+        assert max(got["closest"]) <= mod.REACH, name
+        assert got["end_error"] <= mod.TOLERANCE, name
+        assert 0.9 * got["polyline"] < got["path_length"] <= got["polyline"], name
+
+
+def test_mecanum_infinity_is_clipped_visibly_section_5_4_3() -> None:
+    """Eq. 5.6 along x = A sin(2πt/P), y = B sin(4πt/P): the fastest wheel needs
+    (2πA + 4πB)/(P r); over the 20 rad/s limit the run reports by how much, and ends off the
+    path; within it the open-loop robot ends on the path."""
+    mod = example("ch5_infinity")
+    got = mod.solve()
+    fast, slow = got[10.0], got[14.0]
+    need = (2 * math.pi * mod.A + 4 * math.pi * mod.B) / (10.0 * mod.R)
+    assert fast["clipped_steps"] > 0.1 * fast["steps"]
+    assert fast["max_excess"]["max_wheel_speed"]["excess"] == pytest.approx(need - 20.0, abs=0.02)
+    assert fast["end_error"] > 0.1
+    assert slow["clipped_steps"] == 0 and slow["end_error"] < 0.01
+
+
+def test_brushfire_and_equidistance_cells_section_17_2_problem_17_3_3() -> None:
+    """§17.2: the brushfire label of a free cell is 1 + its (8-neighbour, Chebyshev) distance
+    to the nearest obstacle cell; the equidistance cells are (within the labels' two-cell
+    ridge) as far from two obstacles; between two equal disks they are the bisector."""
+    mod = example("ch17_brushfire")
+    got = mod.solve()
+    n = int(got["ids"].max())
+    assert n == 3
+    per = np.array([mod.chebyshev_to(got["ids"] == k) for k in range(1, n + 1)])
+    free = ~got["cells"]
+    assert np.array_equal(got["label"][free], 1 + per.min(axis=0)[free])
+    two = np.sort(per, axis=0)[:2]
+    assert got["gvd"].sum() > 50
+    assert np.all((two[1] - two[0])[got["gvd"]] <= 2)
+    ys, xs = np.nonzero(got["gvd"])
+    x = got["origin"][0] + (xs + 0.5) * mod.RESOLUTION
+    y = got["origin"][1] + (ys + 0.5) * mod.RESOLUTION
+    between = (y > 4) & (y < 6)
+    assert between.any() and np.all(np.abs(x[between] - 7.5) <= mod.RESOLUTION)
+
+
+def test_wavefront_problem_10_2_3_section_4_6() -> None:
+    """§4.6: in open space the wave is the octile distance; on the map with obstacles the
+    robot reaches the goal along a path no shorter than the straight line, the obstacles
+    making the plan longer than it."""
+    mod = example("ch10_wavefront")
+    wave, octile = mod.open_space_wave()
+    assert np.allclose(wave, octile, atol=1e-9)
+    got = mod.solve()
+    assert got["status"] == "reached_goal" and got["collisions"] == 0
+    assert got["straight"] < got["planned"]
+    assert got["straight"] <= got["driven"] <= 1.05 * got["planned"]
