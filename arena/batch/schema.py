@@ -20,7 +20,7 @@ __all__ = ["MODES", "METRICS", "DEFAULT_METRICS", "DEFAULT_TIME_LIMIT", "MAX_SEE
 
 #: Per-robot metrics a row can record (besides ``status``); ``events.<type>`` counts events.
 METRICS = ("time_to_goal", "path_length", "collisions", "final_pose", "reason", "score",
-           "sim_time", "steps")
+           "sim_time", "steps", "clipped_steps")
 DEFAULT_METRICS = ["status", "time_to_goal", "path_length", "collisions"]
 DEFAULT_TIME_LIMIT = 600.0   # [s] wall clock per run
 MODES = ("grid", "tournament")

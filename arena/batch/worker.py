@@ -43,6 +43,8 @@ def _metric(name: str, robot: dict, result: dict) -> Any:
         return sum(1 for e in result["events"] if e.get("type") == kind and e.get("robot", robot["_name"]) == robot["_name"])
     if name in ("sim_time", "steps"):
         return result[name]
+    if name == "clipped_steps":   # written only for a robot some limit acted on
+        return robot.get(name, 0)
     return robot.get(name)
 
 
