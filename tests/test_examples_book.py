@@ -161,3 +161,14 @@ def test_wavefront_problem_10_2_3_section_4_6() -> None:
     assert got["status"] == "reached_goal" and got["collisions"] == 0
     assert got["straight"] < got["planned"]
     assert got["straight"] <= got["driven"] <= 1.05 * got["planned"]
+
+
+def test_mecanum_square_by_the_motion_table_section_5_4_3() -> None:
+    """§5.4.3's motion table: forward, left, back, right at v/r each: the square's corners,
+    heading 0 throughout."""
+    mod = example("ch5_mecanum_square")
+    got = mod.solve()
+    assert got["status"] == "done"
+    for corner, want in zip(got["corners"], [(1, 0), (1, 1), (0, 1), (0, 0)]):
+        assert corner == pytest.approx(want, abs=1e-9)
+    assert got["max_heading"] < 1e-12
