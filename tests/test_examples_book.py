@@ -172,3 +172,21 @@ def test_mecanum_square_by_the_motion_table_section_5_4_3() -> None:
     for corner, want in zip(got["corners"], [(1, 0), (1, 1), (0, 1), (0, 0)]):
         assert corner == pytest.approx(want, abs=1e-9)
     assert got["max_heading"] < 1e-12
+
+
+def test_wheel_profile_against_the_ode_problem_3_15_8() -> None:
+    """§3.15 #8: ideal kinematics is eq. 3.3 iterated, within the Euler error of the ODE's
+    end; the default dynamics ends metres short and reports the max_accel limit."""
+    mod = example("ch3_ode")
+    got = mod.solve()
+    x = y = q = 0.0
+    for k in range(1000):
+        t = 0.01 * k
+        w1, w2 = 2 + 2 * math.exp(-t), 2 + math.exp(-2 * t)
+        x, y, q = (x + 0.01 * 2.5 * (w1 + w2) * math.cos(q), y + 0.01 * 2.5 * (w1 + w2) * math.sin(q),
+                   q + 0.01 * 5 / 40 * (w1 - w2))
+    ideal, default, ode = got["ideal"], got["default"], got["ode"]
+    assert ideal.final_pose == pytest.approx((x, y, q), abs=1e-9)
+    assert math.dist(ideal.final_pose[:2], ode[:2]) < 0.1 and ideal.clipped_steps == 0
+    assert math.dist(default.final_pose[:2], ode[:2]) > 3.0
+    assert default.max_excess["max_accel"]["excess"] == pytest.approx(17.5 / 0.01 - 20, rel=1e-6)
