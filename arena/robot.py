@@ -174,11 +174,11 @@ class Robot:
         dv2 = dvx * dvx + dvy * dvy
         over = dv2 > cap * cap * (1.0 + 1e-9) + 1e-18
         over_w = abs(dw) > cap_w * (1.0 + 1e-9) + 1e-12
-        if not (over or over_w):
+        if not (over or over_w) or self._touching():
+            # in contact the body is held by what it touches: its lag is the contact's, and
+            # the change is measured from this command again (its recovery is not counted)
             return
         self._last_wx = math.inf   # the body lags its command: measure from its velocity next step
-        if self._touching():
-            return
         limits = self.drive.limits
         if over:
             limits.hit("max_accel", math.sqrt(dv2) / dt - self.max_accel, "m/s^2")
