@@ -113,3 +113,17 @@ def test_the_ellipse_is_the_books() -> None:
     assert 2 * e.axes[1] == pytest.approx(2 * s * math.sqrt(evals[0]), rel=1e-9)
     assert e.contains(pts).mean() == pytest.approx(0.95, abs=0.01)
     assert math.tan(math.radians(e.angle_deg)) == pytest.approx(evec[1, 1] / evec[0, 1], rel=1e-9)
+
+
+def test_arena_report_endpoints_cli(tmp_path: Path, capsys) -> None:
+    import json
+    from arena.cli.main import main
+    scenario = tmp_path / "noisy.yaml"
+    scenario.write_text(straight({"sigma": 0.3}))
+    png, numbers = tmp_path / "ends.png", tmp_path / "ends.json"
+    assert main(["report", "--endpoints", str(scenario), "--runs", "8", "--out", str(png), "--json", str(numbers)]) == 0
+    out = capsys.readouterr().out
+    assert "95 % ellipse" in out and "8 runs" in out
+    data = json.loads(numbers.read_text())
+    assert data["runs"] == 8 and len(data["cov"]) == 2 and png.stat().st_size > 10_000
+    assert data["noise_free_end"] == pytest.approx([2 + R * W * STEPS * DT, 5.0], abs=1e-9)

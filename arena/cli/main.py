@@ -7,6 +7,7 @@ import sys
 import warnings
 from typing import Any, Sequence
 
+from ..drives.limits import LimitWarning
 from ..errors import ArenaError, ConfigError, ConfigWarning
 from . import batch, bench, gallery, report, run, view  # noqa: F401  (they register their commands)
 from .registry import add_commands
@@ -29,9 +30,10 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _show_warning(default: Any) -> Any:
-    """Print a :class:`~arena.errors.ConfigWarning` as the errors are printed, one line."""
+    """Print a :class:`~arena.errors.ConfigWarning` (or a robot's
+    :class:`~arena.drives.limits.LimitWarning`) as the errors are printed, one line."""
     def show(message, category, filename, lineno, file=None, line=None):
-        if issubclass(category, ConfigWarning):
+        if issubclass(category, (ConfigWarning, LimitWarning)):
             print(f"arena: warning: {message}", file=sys.stderr)
         else:
             default(message, category, filename, lineno, file, line)
