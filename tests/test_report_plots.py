@@ -261,6 +261,29 @@ def test_success_dots_with_wilson_whiskers_in_percent(tmp_path):
     _assert_legend_outside(fig, ax)
 
 
+def test_success_dots_of_repeated_runs_have_no_whiskers():
+    """Seeds that all gave one run (no noise, nothing drawn per seed) are one sample, not
+    four: their dot has no Wilson whiskers, and the legend says why; success against a
+    parameter does the same."""
+    rows = rows_for({"a": (1.0, 10.0), "b": (0.5, 12.0)}, param="teeth", values=(1, 2))
+    for r in rows:
+        if r["controller"] == "a":
+            r["metrics"] = {"path_length": 10.0, "time_to_goal": 20.0, "collisions": 0}   # every seed the same
+    summary = summarize(rows)
+    assert {s["controller"] for s in summary if s["identical"]} == {"a"}
+    for fig in (_reopen(plot_success, summary), _reopen(lambda r, p: plot_metric_vs_param(r, "teeth", "success", p),
+                                                         rows)):
+        ax = fig.axes[0]
+        widths = {}
+        for container in ax.containers:
+            label = container.get_label().split(" ")[0]
+            segments = container.lines[2][0].get_segments()
+            widths[label] = max(float(np.ptp(np.asarray(seg), axis=0).max()) for seg in segments)
+        assert widths["a"] == 0.0 and widths["b"] > 10.0, widths
+    legend = _reopen(plot_success, summary).axes[0].get_legend()
+    assert "no whiskers: a dot's seeds" in legend.get_title().get_text()
+
+
 def test_success_map_text_colour_follows_the_cell(tmp_path):
     rows = rows_for({"a": (1.0, 10.0), "b": (0.0, 12.0)}, scenarios=("w1", "w2", "w3"))
     _non_blank_png(plot_success_map(summarize(rows), tmp_path / "map.png"))

@@ -205,12 +205,15 @@ def _series_legend(ax: Any, handles: Sequence[Any], title: str | None = None) ->
 
 def plot_success(summary: Sequence[dict], path: Path, formats: Sequence[str] = FIGURE_FORMATS) -> Path | None:
     """Success rate [%] per scenario (rows) and controller (a dot each, its colour) with the
-    95 % Wilson interval as whiskers; swept values pooled."""
+    95 % Wilson interval as whiskers; swept values pooled. A dot whose seeds all repeated one
+    run (``identical``) has no whiskers: an interval over copies of a run describes nothing."""
     if not summary:
         return None
     plt = _pyplot()
     from matplotlib.lines import Line2D
     counts = _pooled_success(summary)
+    repeated = {key for key in counts
+                if all(s.get("identical") for s in summary if (s["scenario"], s["controller"]) == key)}
     scenarios = list(dict.fromkeys(k[0] for k in counts))
     colors = controller_colors(summary)
     m = len(colors)
@@ -223,7 +226,7 @@ def plot_success(summary: Sequence[dict], path: Path, formats: Sequence[str] = F
             if (sc, c) not in counts:
                 continue
             k, n = counts[sc, c]
-            a, b = wilson_interval(k, n)
+            a, b = (k / n, k / n) if (sc, c) in repeated else wilson_interval(k, n)
             ys.append(i + _dodge(j, m))
             xs.append(100.0 * k / n)
             lo.append(100.0 * (k / n - a))
@@ -235,8 +238,11 @@ def plot_success(summary: Sequence[dict], path: Path, formats: Sequence[str] = F
     ax.set_title("Success rate per scenario and controller", fontsize=10)
     ax.grid(axis="x", alpha=0.3)
     runs = sorted({n for _, n in counts.values()})
+    title = f"controller ({'/'.join(map(str, runs))} runs per dot)" if len(runs) <= 3 else "controller"
+    if repeated:   # say why some dots have no whiskers
+        title += "\nno whiskers: " + ("every" if len(repeated) == len(counts) else "a") + " dot's seeds\nrepeated one run"
     _series_legend(ax, [Line2D([], [], ls="", marker="o", color=mpl_color(c), label=n) for n, c in colors.items()],
-                   title=f"controller ({'/'.join(map(str, runs))} runs per dot)" if len(runs) <= 3 else "controller")
+                   title=title)
     return _finish(fig, path, formats)
 
 

@@ -18,7 +18,7 @@ import numpy as np
 
 from .canvas import _pyplot, mpl_color
 from .plots import FIGURE_FORMATS, METRIC_LABELS, _dodge, _finish, _series_legend, _value_label, controller_colors
-from .statistics import mean_ci, wilson_interval
+from .statistics import identical_across_seeds, mean_ci, wilson_interval
 
 __all__ = ["plot_metric_vs_param", "swept_params", "numeric_params"]
 
@@ -54,7 +54,8 @@ def _series(rows: Sequence[dict], param: str, metric: str, controller: str) -> d
     for key, members in groups.items():
         if metric == "success":
             k = sum(r["status"] == "reached_goal" for r in members)
-            lo, hi = wilson_interval(k, len(members))
+            # seeds that repeated one run: no interval (it would be over copies of one run)
+            lo, hi = (k / len(members),) * 2 if identical_across_seeds(members) else wilson_interval(k, len(members))
             out[key] = (100.0 * k / len(members), (100.0 * lo, 100.0 * hi), len(members))
         else:
             vals = [float(r["metrics"][metric]) for r in members if r["status"] == "reached_goal"
