@@ -158,7 +158,8 @@ def _batches(docs: Path, quick: bool, workers: int | None) -> list[GalleryItem]:
             run_batch(load_experiment(exp_file), tmp_path / name, workers=workers, quiet=True)
             write_report(tmp_path / name, dest=dest, quiet=True, announce=False)
     figures = [
-        ("batch/success.png", "Success rate per scenario and controller: dots with 95 % Wilson whiskers, in %."),
+        ("batch/success.png", "Success rate per scenario and controller, in %: dots with 95 % Wilson whiskers, "
+                              "none here since the noise-free seeds repeat one run (the legend says so)."),
         ("batch/success_map.png", "The same as a map (cividis), each number black or white by its cell's luminance."),
         ("batch/path_length.png", "Path length of the successful runs: a box per scenario x controller, every run a "
                                   "dot."),
