@@ -1,20 +1,24 @@
 # `make run`: the demo scenario headless; `make test`: the test suite; `make fuzz`: mutated scenarios;
-# `make gallery`: docs/gallery.md and its pictures. All bootstrap .venv.
+# `make docs`: the documentation site; `make gallery`: docs/gallery.md and its pictures.
+# All bootstrap .venv.
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
-STAMP := $(VENV)/.installed-$(shell cat pyproject.toml | cksum | cut -d' ' -f1)
+STAMP := $(VENV)/.installed-$(shell cat pyproject.toml setup.py | cksum | cut -d' ' -f1)
 
 export SDL_VIDEODRIVER ?= dummy
 export SDL_AUDIODRIVER ?= dummy
 export MPLBACKEND ?= Agg
 
-.PHONY: run test bench fuzz gallery clean venv
+.PHONY: run test bench fuzz gallery clean venv docs
 
-$(STAMP): pyproject.toml
+# The distribution was called `arena` before (a name taken on PyPI): a venv made then loses it.
+# setuptools warns on every editable install that folders in the cwd may shadow the package.
+$(STAMP): pyproject.toml setup.py
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[all]'
+	-$(BIN)/python -m pip uninstall --quiet --yes arena 2>/dev/null
+	PYTHONWARNINGS='ignore:Editable installation:UserWarning' $(BIN)/python -m pip install --quiet -e '.[all]'
 	rm -f $(VENV)/.installed-* && touch $@
 
 venv: $(STAMP)
@@ -29,6 +33,10 @@ test: $(STAMP)
 gallery: $(STAMP)
 	$(BIN)/arena gallery
 
+# the documentation site (mkdocs.yml): reference pages generated from the schemas, --strict
+docs: $(STAMP)
+	$(BIN)/mkdocs build --strict
+
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_core.py
 
@@ -39,4 +47,4 @@ fuzz: $(STAMP)
 	$(BIN)/python tests/fuzz/fuzz_scenarios.py --cases $(FUZZ_CASES) --jobs $(FUZZ_JOBS) --out out/fuzz
 
 clean:
-	rm -rf $(VENV) out .pytest_cache
+	rm -rf $(VENV) out .pytest_cache site dist

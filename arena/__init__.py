@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from . import behaviors, drives, game, sensors, shapes  # noqa: F401  (they register themselves)
 from .config import randomize  # noqa: F401  (registers the randomize: section)
+from ._version import __version__
 from .controller import Controller, Done, Observation, RobotInfo, Twist, Wheels, load_controller
 from .drives import AckermannCommand, DDDCommand, FWSCommand, MecanumWheels
 from .errors import ArenaError, ConfigError, ControllerError
@@ -21,7 +22,6 @@ from .recording import RobotResult, RunResult
 from .sim import Simulation, load, load_text
 from .world import World
 
-__version__ = "0.1.0"
 
 __all__ = [
     "load", "load_text", "Simulation", "World", "Controller", "Observation", "RobotInfo", "Twist",

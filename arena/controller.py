@@ -18,6 +18,7 @@ import difflib
 import importlib
 import importlib.util
 import inspect
+import pkgutil
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -29,7 +30,7 @@ from .errors import ControllerError
 from .geometry import Pose
 
 __all__ = ["Twist", "Wheels", "Done", "Controller", "Observation", "RobotInfo", "load_controller",
-           "FunctionController", "STATUSES"]
+           "controller_ref", "shipped_controllers", "FunctionController", "STATUSES", "SHIPPED"]
 
 STATUSES = ("reached_goal", "unreachable", "gave_up", "timeout", "error", "done", "running")
 
@@ -183,9 +184,94 @@ class FunctionController(Controller):
         return self._func(obs, **self._params) if self._params else self._func(obs)
 
 
+#: the package of the shipped controllers (the repository's ``controllers/`` folder)
+SHIPPED = "arena.controllers"
+
+
+def _has_module(name: str) -> bool:
+    try:
+        return importlib.util.find_spec(name) is not None
+    except ImportError:     # a parent package is missing
+        return False
+
+
+def controller_ref(name: str) -> str:
+    """A controller's short name → ``"module:Class"`` (a full reference is returned unchanged).
+
+    ``bug1`` → ``arena.controllers.bug1:Bug1``, ``goto_pid`` → ``arena.controllers.goto_pid:GotoPID``:
+    the shipped module ``<name>`` and its Controller class whose name is ``name`` without
+    underscores, case-insensitively (``tangent_bug`` → ``TangentBug``).
+
+    >>> controller_ref("tangent_bug")
+    'arena.controllers.tangent_bug:TangentBug'
+    >>> controller_ref("my_module:MyController")
+    'my_module:MyController'
+    """
+    if ":" in name:
+        return name
+    camel = "".join(part[:1].upper() + part[1:] for part in name.split("_"))
+    module_name = f"{SHIPPED}.{name}"
+    if not name.isidentifier() or not _has_module(module_name):
+        return f"{module_name}:{camel}"
+    module = importlib.import_module(module_name)
+    wanted = name.replace("_", "").lower()
+    for attr, obj in vars(module).items():
+        if (inspect.isclass(obj) and issubclass(obj, Controller) and obj.__module__ == module.__name__
+                and attr.lower() == wanted):
+            return f"{module_name}:{attr}"
+    return f"{module_name}:{camel}"
+
+
+def shipped_controllers() -> dict[str, type]:
+    """Every shipped controller class by the name a file may give it: the module's name when
+    the class is named after it (``bug2``), else ``module:Class`` (``games:SumoCharger``).
+
+    >>> names = shipped_controllers()
+    >>> names["tangent_bug"].__name__, "basic_motion:Figure8" in names
+    ('TangentBug', True)
+    """
+    package = importlib.import_module(SHIPPED)
+    out: dict[str, type] = {}
+    for info in sorted(pkgutil.iter_modules(package.__path__), key=lambda m: m.name):
+        if info.name.startswith("_"):
+            continue
+        module = importlib.import_module(f"{SHIPPED}.{info.name}")
+        for attr, obj in sorted(vars(module).items()):
+            if (inspect.isclass(obj) and issubclass(obj, Controller) and obj.__module__ == module.__name__
+                    and not attr.startswith("_")):
+                short = info.name if attr.lower() == info.name.replace("_", "") else f"{info.name}:{attr}"
+                out[short] = obj
+    return out
+
+
+def _module_name(name: str) -> str:
+    """The module a reference names. ``controllers.bug2`` (the repository's folder, as older
+    files name it) and ``games`` (a shipped module by its own name) are the installed
+    ``arena.controllers.bug2`` and ``arena.controllers.games``; a module of the user's own
+    of the same name wins (``controllers.x`` only when arena ships no ``x``)."""
+    if name == "controllers" or name.startswith("controllers."):
+        shipped = f"arena.{name}"
+        if _has_module(shipped):
+            return shipped
+    elif name.isidentifier() and not _has_module(name) and _has_module(f"{SHIPPED}.{name}"):
+        return f"{SHIPPED}.{name}"
+    return name
+
+
 def _import_target(ref: str, base_dir: Path) -> Any:
     if ":" not in ref:
-        raise ControllerError(f"controller class must be 'module:Class' or 'path/file.py:Class', got {ref!r}")
+        if ref.isidentifier():      # a short name: a shipped controller
+            short = ref
+            ref = controller_ref(ref)
+            if not _has_module(ref.partition(":")[0]):
+                names = list(shipped_controllers())
+                hint = difflib.get_close_matches(short, names, n=1)
+                raise ControllerError(
+                    f"no shipped controller {short!r}" + (f" (did you mean {hint[0]!r}?)" if hint else "")
+                    + f"; the shipped ones: {', '.join(names)}; your own: 'file.py:Class' or 'module:Class'")
+        else:
+            raise ControllerError("controller class must be 'module:Class', 'path/file.py:Class' or a shipped "
+                                  f"controller's name (bug2), got {ref!r}")
     mod_name, _, attr = ref.rpartition(":")
     if mod_name.endswith(".py") or "/" in mod_name:
         path = Path(mod_name)
@@ -207,7 +293,7 @@ def _import_target(ref: str, base_dir: Path) -> Any:
                 raise ControllerError(f"importing {path} failed: {exc.__class__.__name__}: {exc}") from exc
     else:
         try:
-            module = importlib.import_module(mod_name)
+            module = importlib.import_module(_module_name(mod_name))
         except ImportError as exc:
             raise ControllerError(f"cannot import controller module {mod_name!r}: {exc}") from exc
     try:
@@ -220,8 +306,21 @@ def _import_target(ref: str, base_dir: Path) -> Any:
 
 
 def load_controller(ref: Any, params: dict[str, Any] | None = None, base_dir: Path | None = None) -> Controller:
-    """Instantiate a controller from ``"module:Class"``, ``"file.py:Class"``, a class or a function."""
+    """A controller from a shipped controller's short name (``"bug2"``), ``"module:Class"``,
+    ``"file.py:Class"`` (relative to ``base_dir``), a Controller class, a function
+    ``step(obs)``, or a Controller object (returned as it is; it takes no ``params``).
+
+    >>> load_controller("goto_pid", {"speed": 0.3}).__class__.__name__
+    'GotoPID'
+    >>> load_controller(lambda obs: Twist(0.2)).step(None)
+    Twist(v=0.2, omega=0.0, vy=0.0)
+    """
     params = dict(params or {})
+    if isinstance(ref, Controller):
+        if params:
+            raise ControllerError(f"a controller object takes no params (got {', '.join(params)}): "
+                                  "give its class instead, or build it with them")
+        return ref
     target = _import_target(ref, base_dir or Path.cwd()) if isinstance(ref, str) else ref
     try:
         if inspect.isclass(target) and issubclass(target, Controller):

@@ -40,10 +40,9 @@ class ConfigError(ArenaError):
         super().__init__(self._format())
 
     def _format(self) -> str:
-        where = self.file or "<input>"
-        if self.line is not None:
-            where += f":{self.line}"
-        text = f"{where}: "
+        text = ""
+        if self.file:    # no file: the value came from the command line or from Python
+            text = self.file + (f":{self.line}" if self.line is not None else "") + ": "
         if self.key:
             text += f"{self.key}: "
         text += self.message

@@ -14,7 +14,7 @@ from typing import Any, Iterable, NamedTuple
 
 import numpy as np
 
-__all__ = ["Pose", "wrap_angle", "body_to_world", "body_to_world_array", "world_to_body", "rotate",
+__all__ = ["Pose", "wrap_angle", "angle_diff", "body_to_world", "body_to_world_array", "world_to_body", "rotate",
            "polygon_rings"]
 
 
@@ -26,12 +26,38 @@ class Pose(NamedTuple):
     theta: float
 
 
-def wrap_angle(a: float) -> float:
-    """Wrap an angle to (-pi, pi]."""
-    w = math.fmod(a + math.pi, 2.0 * math.pi)
-    if w <= 0.0:
-        w += 2.0 * math.pi
+def wrap_angle(a: Any) -> Any:
+    """Wrap an angle [rad] to (-pi, pi]; a sequence or numpy array wraps element by element.
+
+    A float gives a float, an array (``scan.angles``) an array of the same shape, each element
+    the same as wrapping it alone.
+
+    >>> wrap_angle(-math.pi) == math.pi
+    True
+    >>> wrap_angle(np.array([0.5, 4.0, -7.0])).round(4).tolist()
+    [0.5, -2.2832, -0.7168]
+    """
+    if isinstance(a, (float, int, np.generic)):
+        w = math.fmod(a + math.pi, 2.0 * math.pi)
+        if w <= 0.0:
+            w += 2.0 * math.pi
+        return w - math.pi
+    w = np.fmod(np.asarray(a, dtype=float) + math.pi, 2.0 * math.pi)
+    w = np.where(w <= 0.0, w + 2.0 * math.pi, w)
     return w - math.pi
+
+
+def angle_diff(a: Any, b: Any) -> Any:
+    """The signed angle from ``b`` to ``a``, wrapped to (-pi, pi]; element-wise on arrays.
+
+    >>> round(angle_diff(math.radians(350), math.radians(10)), 6) == round(math.radians(-20), 6)
+    True
+    >>> angle_diff(np.array([0.0, 3.0]), np.array([0.5, -3.0])).round(4).tolist()
+    [-0.5, -0.2832]
+    """
+    if isinstance(a, (float, int, np.generic)) and isinstance(b, (float, int, np.generic)):
+        return wrap_angle(float(a) - float(b))
+    return wrap_angle(np.asarray(a, dtype=float) - np.asarray(b, dtype=float))
 
 
 def rotate(x: float, y: float, theta: float) -> tuple[float, float]:

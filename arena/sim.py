@@ -160,9 +160,26 @@ class Simulation:
         except ControllerError as exc:
             raise ref.source.error(str(exc)) from None
 
-    def attach_controller(self, robot: Robot, controller: Controller, rate: float | None = None,
-                          rng: np.random.Generator | None = None) -> None:
-        """Give ``robot`` a controller (``reset`` is called now; it may raise ControllerError)."""
+    def attach_controller(self, robot: Robot | str, controller: Any, rate: float | None = None,
+                          rng: np.random.Generator | None = None, params: dict[str, Any] | None = None) -> Controller:
+        """Give ``robot`` (a robot or its name) a controller, replacing its own; returns it.
+
+        ``controller`` is a :class:`~arena.Controller` object, a Controller class (built with
+        ``params``), a function ``step(obs)``, or a name as in a file (``"bug2"``,
+        ``"module:Class"``). Its ``reset`` is called now with the robot's
+        :class:`~arena.RobotInfo` (it may raise ControllerError); ``rate`` [Hz] overrides the
+        controller's own; ``rng`` defaults to a generator seeded with the run's seed.
+
+        >>> import arena
+        >>> sim = arena.load({"world": {"size": [4, 3]},
+        ...                   "robots": [{"pose": [1, 1.5, 0], "goal": [3, 1.5], "model": "nav_lidar"}]})
+        >>> sim.attach_controller("r1", "goto_pid", params={"speed": 0.3}).__class__.__name__
+        'GotoPID'
+        """
+        if isinstance(robot, str):
+            robot = self.robot_by_name[robot]
+        if not isinstance(controller, Controller) or params:
+            controller = load_controller(controller, params, base_dir=self.scenario.base_dir)
         controller.rng = rng if rng is not None else np.random.default_rng(self.seed)
         controller._event_sink = lambda kind, _r=robot, **data: self.emit(kind, robot=_r.name, **data)
         rate = rate if rate is not None else controller.rate
@@ -175,6 +192,7 @@ class Simulation:
         robot.controller = controller
         if not isinstance(controller, FunctionController):
             controller.reset(info)
+        return controller
 
     # hooks: how services (the game, video, views) observe a run ----------------------------
     def on_step(self, callback: Callable[["Simulation"], None]) -> Callable[["Simulation"], None]:
@@ -253,9 +271,26 @@ class Simulation:
         return False
 
     def step(self) -> None:
-        """Advance one physics step (DESIGN §2 steps 1-6)."""
+        """Advance the simulation by one physics step of ``dt`` seconds.
+
+        In order: each running robot's controller is called when its rate is due (with
+        :meth:`observation`) and its command goes to the drive; the drive's twist moves the
+        body through the physics (in sub-steps when a robot is fast for its size); then every
+        robot's path, sensors (each at its own rate), goal check, trajectory sample and zones
+        are updated from one reading of the poses, the ``on_step`` callbacks run, and robots
+        still running at ``max_time`` time out. Use it to drive a run by hand (a notebook, a
+        training loop); :meth:`run` is ``while sim.running: sim.step()``.
+
+        >>> import arena
+        >>> sim = arena.load({"world": {"size": [4, 3]}, "robots": [{"pose": [1, 1.5, 0],
+        ...     "model": "nav_lidar", "controller": lambda obs: arena.Twist(0.5)}]})
+        >>> for _ in range(100):
+        ...     sim.step()
+        >>> round(sim.t, 6), round(sim.robot("r1").pose[0], 1)
+        (1.0, 1.5)
+        """
         # The hot loop of every run: robot.status is compared directly (not the ``running``
-        # property) and per-robot lookups are hoisted; the order of operations is DESIGN §2's.
+        # property) and per-robot lookups are hoisted.
         dt = self.dt
         robots = self.robots
         teleop = self.teleop
@@ -353,7 +388,19 @@ class Simulation:
     def _log_reading(self, robot: Robot, sensor: Any) -> None:
         self.sensor_log.add(robot.name, sensor, round(self.t, 9))  # type: ignore[union-attr]
 
-    def observation(self, robot: Robot) -> Observation:
+    def observation(self, robot: Robot | str) -> Observation:
+        """What ``robot`` (a robot or its name) senses now: the :class:`~arena.Observation` its
+        controller is given (``obs["lidar"]``, ``obs.goal``, ``obs.t``), e.g. to look at the
+        readings between :meth:`step` calls.
+
+        >>> import arena
+        >>> sim = arena.load({"world": {"size": [4, 3]}, "robots": [{"pose": [1, 1.5, 0], "model": "nav_lidar"}]})
+        >>> obs = sim.observation("r1")
+        >>> sorted(obs.readings), float(obs["lidar"].ranges.min())    # the wall behind, 1 m away
+        (['bump', 'lidar', 'pose'], 1.0)
+        """
+        if isinstance(robot, str):
+            robot = self.robot_by_name[robot]
         readings = {s.name: s.reading for s in robot.sensors}
         return Observation(self.t, robot.goal, readings, robot.name, robot.drive.state())
 
@@ -442,10 +489,43 @@ class Simulation:
                 self._zones_in[robot.name] = now
 
 
-def load(path: str | Path, seed: int | None = None, overrides: dict[str, Any] | None = None) -> Simulation:
-    """Load a scenario file into a :class:`Simulation` (raises ConfigError on bad input)."""
-    cfg = load_scenario(path, overrides)
-    return Simulation(cfg, seed)
+def _is_yaml_text(text: str) -> bool:
+    """Whether a string given to :func:`load` is YAML text rather than a path or a name."""
+    return "\n" in text or ": " in text or text.lstrip().startswith("{")
+
+
+def load(source: str | Path | dict[str, Any] | ScenarioSpec, seed: int | None = None,
+         overrides: dict[str, Any] | None = None) -> Simulation:
+    """A :class:`Simulation` of a scenario, ready to :meth:`~Simulation.step` or
+    :meth:`~Simulation.run` (raises ConfigError on bad input, naming file, line and key).
+
+    ``source`` is a scenario file's path, a shipped scenario's short name (``"demo"``,
+    ``"nav/open_01"``: ``arena list worlds``), YAML text (a string with a newline or a
+    ``key: value``), a dict in the form of the files, or a :class:`ScenarioSpec`. In a dict a
+    robot's ``controller`` may be a Controller object or class, or a function ``step(obs)``.
+    ``overrides`` set keys as ``--set`` does (``{"robots[0].pose": [1, 2, 0]}``); ``seed``
+    replaces the scenario's.
+
+    >>> import arena
+    >>> arena.load("demo", overrides={"max_time": 1}).run().sim_time
+    1.0
+    >>> sim = arena.load({"world": {"size": [4, 3]}, "robots": [{"pose": [1, 1.5, 0], "model": "nav_lidar",
+    ...                   "controller": lambda obs: arena.Twist(0.4)}], "max_time": 1})
+    >>> round(sim.run().robots["r1"].final_pose[0], 1)
+    1.4
+    """
+    if isinstance(source, ScenarioSpec):
+        if overrides:
+            raise TypeError("overrides apply when a scenario is read: give load() the file, text or dict")
+        return Simulation(source, seed)
+    if isinstance(source, dict):
+        return Simulation(scenario_from_dict(source, overrides), seed)
+    if isinstance(source, str) and _is_yaml_text(source):
+        return Simulation(load_scenario_text(source, overrides), seed)
+    if not isinstance(source, (str, Path)):
+        raise TypeError(f"load() takes a path, a shipped scenario's name, YAML text, a dict or a ScenarioSpec, "
+                        f"not {type(source).__name__}")
+    return Simulation(load_scenario(source, overrides), seed)
 
 
 def load_text(text: str, seed: int | None = None, overrides: dict[str, Any] | None = None,

@@ -366,10 +366,10 @@ apply_to: all
 
 
 def test_controller_short_names():
-    assert controller_ref("goto_pid") == "controllers.goto_pid:GotoPID"
-    assert controller_ref("bug1") == "controllers.bug1:Bug1"
-    assert controller_ref("bug2") == "controllers.bug2:Bug2"
-    assert controller_ref("tangent_bug") == "controllers.tangent_bug:TangentBug"
+    assert controller_ref("goto_pid") == "arena.controllers.goto_pid:GotoPID"
+    assert controller_ref("bug1") == "arena.controllers.bug1:Bug1"
+    assert controller_ref("bug2") == "arena.controllers.bug2:Bug2"
+    assert controller_ref("tangent_bug") == "arena.controllers.tangent_bug:TangentBug"
     assert controller_ref("my.pkg:Thing") == "my.pkg:Thing"
 
 

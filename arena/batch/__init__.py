@@ -25,7 +25,7 @@ Modules: :mod:`.schema` (the file's keys), :mod:`.experiment` (the validated fil
 
 >>> from arena.batch import controller_ref
 >>> controller_ref("goto_pid")
-'controllers.goto_pid:GotoPID'
+'arena.controllers.goto_pid:GotoPID'
 """
 
 from __future__ import annotations

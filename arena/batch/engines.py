@@ -10,6 +10,7 @@ import time
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from typing import Callable, Sequence
 
+from ..config.resources import install_command
 from ..errors import ConfigError
 from .worker import WorkerProcess, _failed, _ForkedProc, _keep_warm, _prefork
 
@@ -189,7 +190,7 @@ def _run_dask(tasks: list[dict], workers: int, scheduler: str | None,
     except ImportError:
         for wp in prestarted:
             wp.close()
-        raise ConfigError("--engine dask needs the 'dask' extra: pip install -e '.[dask]'") from None
+        raise ConfigError(f"needs the 'dask' extra: {install_command('dask')}", key="--engine dask") from None
     cluster = None
     if scheduler:
         client = Client(scheduler, timeout=60)

@@ -3,25 +3,23 @@ every scenario's robots), controllers by short name; the grid is :mod:`.plan`, t
 :mod:`.schema`.
 
 >>> controller_ref("goto_pid"), controller_ref("mypkg.bots:Wanderer")
-('controllers.goto_pid:GotoPID', 'mypkg.bots:Wanderer')
+('arena.controllers.goto_pid:GotoPID', 'mypkg.bots:Wanderer')
 """
 
 from __future__ import annotations
 
 import glob as globlib
-import importlib
-import importlib.util
-import inspect
 import os
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Iterable, Sequence
 
+from ..config.resources import resolve, resolve_glob
 from ..config.scenario import ScenarioSpec, load_scenario
 from ..config.schema import Ctx, Number
 from ..config.yamlio import load_file
-from ..controller import Controller
+from ..controller import controller_ref
 from ..errors import ConfigError
 from .checks import PreRunChecks
 from .engines import CHECK_TIME_LIMIT
@@ -105,35 +103,6 @@ class Experiment:
     check_failures: list = field(default_factory=list)  # cells failed by pre-run checks (checks.py)
 
 
-def _has_module(name: str) -> bool:
-    try:
-        return importlib.util.find_spec(name) is not None
-    except ImportError:
-        return False
-
-
-def controller_ref(name: str) -> str:
-    """A short controller name → ``"module:Class"`` (a full ref is returned unchanged).
-
-    ``bug1`` → ``controllers.bug1:Bug1``, ``tangent_bug`` → ``controllers.tangent_bug:TangentBug``:
-    the module ``controllers.<name>`` and its Controller class whose name matches ``name``
-    without underscores, case-insensitively (``goto_pid`` → ``GotoPID``).
-    """
-    if ":" in name:
-        return name
-    camel = "".join(part[:1].upper() + part[1:] for part in name.split("_"))
-    module_name = f"controllers.{name}"
-    if not _has_module(module_name):
-        return f"{module_name}:{camel}"
-    module = importlib.import_module(module_name)
-    wanted = name.replace("_", "").lower()
-    for attr, obj in vars(module).items():
-        if (inspect.isclass(obj) and issubclass(obj, Controller) and obj.__module__ == module.__name__
-                and attr.lower() == wanted):
-            return f"{module_name}:{attr}"
-    return f"{module_name}:{camel}"
-
-
 def _name_params(regex: str | None, stem: str, ctx: Ctx) -> dict:
     """``params_from_name: 'comb-(?P<teeth>\\d+)'`` on ``comb-3`` → ``{"teeth": 3}``."""
     if regex is None:
@@ -166,7 +135,7 @@ def load_experiment(path: str | Path) -> Experiment:
     Every scenario is loaded and validated, and every controller imported and constructed
     with its params (and each swept value), so a bad experiment fails before any run.
     """
-    path = Path(path)
+    path = resolve(path, "experiments")
     doc = load_file(path)
     if not isinstance(doc, dict):
         raise ConfigError("an experiment file must hold a mapping", file=str(path))
@@ -179,7 +148,7 @@ def experiment_from_parts(scenarios: Sequence[str], controllers: Sequence[str], 
     ``model``: a robot model file for every controller's robot."""
     extra = {"model": model} if model else {}
     doc: dict[str, Any] = {"scenarios": list(scenarios),
-                           "controllers": {_short_name(c): {"class": controller_ref(c), **extra}
+                           "controllers": {_short_name(c): {"class": c, **extra}
                                            for c in controllers}}
     if seeds is not None:
         doc["seeds"] = seeds
@@ -335,15 +304,15 @@ def _plain(value: Any) -> Any:
 
 
 def _expand(pattern: str, base: Path, ctx: Ctx) -> list[Path]:
-    full = pattern if os.path.isabs(pattern) else str(base / pattern)
+    """The scenario files of one ``scenarios:`` entry: a path, a shipped scenario's short name
+    (``nav/open_01``) or a glob (:mod:`arena.config.resources`)."""
+    where = {"file": ctx.file if ctx.file and not ctx.file.startswith("<") else None,
+             "key": ctx.path or None, "line": ctx.line}
     if globlib.has_magic(pattern):
-        found = sorted(Path(p).resolve() for p in globlib.glob(full, recursive=True) if Path(p).is_file())
-        if not found:
-            raise ctx.error(f"no scenario file matches {pattern!r} (in {base})")
-        return found
-    path = Path(full)
+        return [p.resolve() for p in resolve_glob(pattern, "worlds", base, **where)]
+    path = resolve(pattern, "worlds", base, **where)
     if not path.is_file():
-        raise ctx.error(f"scenario file not found: {path}")
+        raise ctx.error(f"not a regular file: {path}")
     return [path.resolve()]
 
 

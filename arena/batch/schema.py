@@ -148,7 +148,7 @@ _experiment_controller = Either((
     Str(),
     Mapping({"class": Field(Str(), doc="'module:Class' or 'file.py:Class'"),
              "params": Field(KeywordArgs(), {}), "rate": Field(Number(gt=0), None, "[Hz]"),
-             "model": Field(FilePath(), None, "robot model file for the robots it drives")}),
+             "model": Field(FilePath(shipped="robots"), None, "robot model file for the robots it drives")}),
 ), "'module:Class' or {class: 'module:Class', params: {...}, rate: Hz, model: robot.yaml}")
 
 _scenario_item = Either((

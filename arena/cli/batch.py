@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import time
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -15,14 +16,16 @@ from ..config.yamlio import loads
 from ..errors import ConfigError
 from ..report import tournament_table, write_report
 from ..report import print_table
+from .options import SEEDS_HELP, add_max_time, add_scenario, add_seeds, add_set, add_workers
 from .registry import COMMANDS, Command
 
 __all__ = ["Batch", "Compare", "Tournament"]
 
 
 def _engine_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--workers", type=int, default=None, help="worker processes (default: one per core)")
-    p.add_argument("--engine", choices=("local", "dask"), default="local")
+    add_workers(p)
+    p.add_argument("--engine", choices=("local", "dask"), default="local",
+                   help="where the runs go: local worker processes, or a Dask cluster (the 'dask' extra)")
     p.add_argument("--scheduler", default=None, metavar="ADDRESS",
                    help="Dask scheduler, e.g. tcp://10.0.0.5:8786 (default: a LocalCluster)")
     p.add_argument("--out", default=None, metavar="DIR", help="results directory")
@@ -62,11 +65,16 @@ class Batch(Command):
                    "cluster); append each result to DIR/results.jsonl and DIR/results.csv; write the report.")
 
     def arguments(self, p: argparse.ArgumentParser) -> None:
-        p.add_argument("experiment", help="experiment YAML file (worlds/experiments/*.yaml)")
+        p.add_argument("experiment", metavar="EXPERIMENT",
+                       help="experiment: a YAML file, or a shipped one by name (bug_comparison; "
+                            "`arena list experiments`)")
+        add_seeds(p, help=SEEDS_HELP + " (default: the experiment's seeds)")
         _engine_arguments(p)
 
     def run(self, args: argparse.Namespace) -> int:
         exp = load_experiment(args.experiment)
+        if args.seeds is not None:
+            exp = replace(exp, seeds=args.seeds)
         return _run(exp, args.out or str(Path("out") / exp.name), args)
 
 
@@ -76,23 +84,52 @@ class Compare(Command):
     description = "Like `arena batch` without an experiment file."
 
     def arguments(self, p: argparse.ArgumentParser) -> None:
-        p.add_argument("worlds", nargs="+", help="scenario files")
-        p.add_argument("--controllers", required=True,
-                       help="comma-separated: short names (bug1, tangent_bug) or module:Class")
-        p.add_argument("--seeds", default="0", help="seeds: a range like 1-10 or a list like 1,2,5")
-        p.add_argument("--max-time", type=float, default=None, help="simulated seconds per run")
-        p.add_argument("--time-limit", type=float, default=None, help="wall-clock seconds per run")
-        p.add_argument("--model", default=None, metavar="ROBOT.yaml",
-                       help="robot model for every controller's robot (e.g. one with the sensors they all need)")
+        p.add_argument("worlds", nargs="+", metavar="SCENARIO",
+                       help="scenario files, shipped scenarios by name (nav/open_01) or globs ('nav/open_*')")
+        p.add_argument("--controllers", required=True, metavar="NAMES",
+                       help="comma-separated: shipped controllers by name (bug1,tangent_bug; `arena list "
+                            "controllers`), module:Class or file.py:Class")
+        add_seeds(p, default=[0])
+        add_max_time(p)
+        p.add_argument("--time-limit", type=float, default=None, metavar="SECONDS", help="wall-clock seconds per run")
+        p.add_argument("--model", default=None, metavar="ROBOT",
+                       help="robot model for every controller's robot (a file, or a shipped model by name: "
+                            "nav_lidar), e.g. one with the sensors they all need")
         _engine_arguments(p)
 
     def run(self, args: argparse.Namespace) -> int:
         controllers = [c.strip() for c in args.controllers.split(",") if c.strip()]
         if not controllers:
             raise ConfigError("expected at least one controller", key="--controllers")
-        exp = experiment_from_parts(args.worlds, controllers, seeds=args.seeds, model=args.model,
-                                    max_time=args.max_time, time_limit=args.time_limit)
+        try:
+            exp = experiment_from_parts(args.worlds, controllers, seeds=args.seeds, model=args.model,
+                                        max_time=args.max_time, time_limit=args.time_limit)
+        except ConfigError as exc:
+            raise _on_command_line(exc, {"scenarios": "SCENARIO", "controllers": "--controllers", "seeds": "--seeds",
+                                         "max_time": "--max-time", "time_limit": "--time-limit"},
+                                   model="--model") from None
         return _run(exp, args.out or str(Path("out") / time.strftime("compare-%Y%m%d-%H%M%S")), args)
+
+
+def _on_command_line(exc: ConfigError, options: dict[str, str], model: str | None = None) -> ConfigError:
+    """An error in the experiment a command builds from its options, told as the option's:
+    ``scenarios[1]: ...`` is ``SCENARIO (2nd): ...``, ``seeds`` is ``--seeds``. Errors inside a
+    real file (a scenario, a robot model) keep naming that file."""
+    if exc.file and not exc.file.startswith("<"):
+        return exc
+    key = exc.key or ""
+    head, _, rest = key.partition(".")
+    root = head.partition("[")[0]
+    if root not in options:
+        return ConfigError(exc.message, key=exc.key, found=exc.found)
+    option = options[root]
+    if model is not None and rest.endswith("model"):
+        option = model
+    elif "[" in head:
+        option += f" {head[head.index('['):]}"
+    elif rest:
+        option += f" {rest.partition('.')[0]}"
+    return ConfigError(exc.message, key=option, found=exc.found)
 
 
 def _contestant(text: str) -> tuple[str, Any]:
@@ -101,7 +138,10 @@ def _contestant(text: str) -> tuple[str, Any]:
     if not sep or not name or not spec:
         raise ConfigError("expected NAME=SPEC (SPEC: 'module:Class' or '{class: ..., params: {...}}')",
                           key=f"--controller {text}")
-    return name, loads(spec, file=f"<--controller {name}>")
+    try:
+        return name, loads(spec)
+    except ConfigError as exc:
+        raise ConfigError(exc.message, key=f"--controller {name}", found=exc.found) from None
 
 
 @COMMANDS.register("tournament")
@@ -111,21 +151,25 @@ class Tournament(Command):
                    "starting sides, as a batch (isolated, crash-safe runs in DIR), and print a table.")
 
     def arguments(self, p: argparse.ArgumentParser) -> None:
-        p.add_argument("scenario", help="scenario with a game and two competitors")
+        add_scenario(p, help="a scenario with a game and two sides: a file, or a shipped one by name (games/sumo)")
         p.add_argument("-c", "--controller", action="append", metavar="NAME=SPEC",
-                       help="a contestant: NAME='module:Class' or NAME='{class: ..., params: {...}}' "
-                            "(default: the scenario's own controllers)")
-        p.add_argument("--seeds", type=int, nargs="+", default=[0])
+                       help="a contestant (repeatable): NAME=bug2, NAME='module:Class' or "
+                            "NAME='{class: ..., params: {...}}' (default: the scenario's own controllers)")
+        add_seeds(p, default=[0])
         p.add_argument("--no-swap", action="store_true", help="play each pair on one side order only")
-        p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scenario key")
-        p.add_argument("--time-limit", type=float, default=None, help="wall-clock seconds per match")
+        add_set(p)
+        p.add_argument("--time-limit", type=float, default=None, metavar="SECONDS", help="wall-clock seconds per match")
         p.add_argument("--matches", action="store_true", help="also print every match")
         _engine_arguments(p)
 
     def run(self, args: argparse.Namespace) -> int:
         controllers = dict(_contestant(c) for c in args.controller) if args.controller else None
-        exp = tournament_experiment(args.scenario, controllers, args.seeds, swap=not args.no_swap,
-                                    overrides=parse_overrides(args.set), time_limit=args.time_limit)
+        try:
+            exp = tournament_experiment(args.scenario, controllers, args.seeds, swap=not args.no_swap,
+                                        overrides=parse_overrides(args.set), time_limit=args.time_limit)
+        except ConfigError as exc:
+            raise _on_command_line(exc, {"scenarios": "SCENARIO", "controllers": "--controller", "seeds": "--seeds",
+                                         "set": "--set", "time_limit": "--time-limit"}) from None
         out = args.out or str(Path("out") / time.strftime(f"{exp.name}-%Y%m%d-%H%M%S"))
         outcome = _batch(exp, out, args, quiet_report=True)   # the tables below are the output
         rows = outcome.rows

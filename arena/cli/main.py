@@ -8,22 +8,38 @@ import warnings
 from typing import Any, Sequence
 
 from ..drives.limits import LimitWarning
+from .._version import __version__
 from ..errors import ArenaError, ConfigError, ConfigWarning
-from . import batch, bench, gallery, report, run, view  # noqa: F401  (they register their commands)
+from . import batch, bench, gallery, init, listing, report, run, view  # noqa: F401  (they register their commands)
 from .registry import add_commands
 
 __all__ = ["main", "build_parser"]
 
+EPILOG = """\
+first steps:
+  arena run demo                  run the shipped demo headless and print a summary
+  arena list worlds               the shipped scenarios (robots, controllers, sensors, ...)
+  arena init my_robot             a starter scenario, robot and controller to edit
+  arena COMMAND -h                a command's options
+"""
+
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="arena", description="2D robot simulator and arena game engine.")
-    add_commands(parser)
+    parser = argparse.ArgumentParser(prog="arena", description="2D robot simulator and arena game engine.",
+                                     epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--version", action="version", version=f"arena {__version__}",
+                        help="print the version and exit")
+    add_commands(parser, required=False)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``arena`` with ``argv``; bad input is exit code 2, a failed run 1 (see :mod:`arena.cli`)."""
-    args = build_parser().parse_args(argv)
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if getattr(args, "command", None) is None:    # bare `arena`: the help, not an error
+        parser.print_help()
+        return 0
     with warnings.catch_warnings():
         warnings.showwarning = _show_warning(warnings.showwarning)
         return _run(args)

@@ -47,9 +47,11 @@ class Command:
         raise NotImplementedError
 
 
-def add_commands(parser: argparse.ArgumentParser, registry: Registry = COMMANDS) -> None:
-    """A sub-parser for every registered command; ``args.command`` is the command to run."""
-    sub = parser.add_subparsers(dest="command_name", required=True, metavar="COMMAND")
+def add_commands(parser: argparse.ArgumentParser, registry: Registry = COMMANDS, required: bool = True) -> None:
+    """A sub-parser for every registered command; ``args.command`` is the command to run
+    (unset when no command was given and ``required`` is false)."""
+    sub = parser.add_subparsers(dest="command_name", required=required, metavar="COMMAND",
+                                title="commands")
     for name in registry.names():
         command = registry.get(name)()
         p = sub.add_parser(name, help=command.help, description=command.description or command.help,

@@ -9,6 +9,7 @@ from pathlib import Path
 
 from ..report import write_report
 from ..report.endpoints import endpoint_study, plot_endpoints
+from .options import add_seed, add_set
 from .registry import COMMANDS, Command
 from .run import scenario_overrides
 
@@ -25,7 +26,7 @@ class Report(Command):
 
     def arguments(self, p: argparse.ArgumentParser) -> None:
         p.add_argument("dir", nargs="?", help="a directory written by `arena batch` or `arena compare`")
-        p.add_argument("--no-plots", action="store_true")
+        p.add_argument("--no-plots", action="store_true", help="write the tables only, no plots")
         p.add_argument("--to", default=None, metavar="DEST",
                        help="write report.md, summary.csv, summary.tex and the figures to DEST instead of DIR")
         p.add_argument("--quiet", action="store_true", help="print only where the report went")
@@ -33,9 +34,9 @@ class Report(Command):
         g.add_argument("--endpoints", metavar="SCENARIO", help="a scenario whose drives have noise")
         g.add_argument("--runs", type=int, default=100, help="seeds to run (default 100)")
         g.add_argument("--robot", default=None, help="the robot to follow (default: the first)")
-        g.add_argument("--seed", type=int, default=None, help="first seed (default: the scenario's)")
+        add_seed(g, help="first seed (default: the scenario's)")
         g.add_argument("--p", type=float, default=0.95, help="confidence of the ellipse (default 0.95)")
-        g.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scenario key")
+        add_set(g)
         g.add_argument("--out", default=None, help="PNG to write (default: <scenario>.endpoints.png)")
         g.add_argument("--json", default=None, help="also write the numbers as JSON here")
 

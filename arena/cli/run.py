@@ -15,6 +15,7 @@ from ..errors import ConfigError
 from ..report import load_reference, print_table, save_run_plot, store_deviation
 from ..sim import Simulation, load
 from ..video import VideoRecorder
+from .options import add_max_time, add_scenario, add_seed, add_set
 from .registry import COMMANDS, Command
 
 __all__ = ["Run", "Validate", "scenario_overrides", "add_picture_arguments", "followed_robot", "video_recorder"]
@@ -89,12 +90,11 @@ class Run(Command):
     description = "Run a scenario headless; print a per-robot summary table."
 
     def arguments(self, p: argparse.ArgumentParser) -> None:
-        p.add_argument("scenario", help="scenario YAML file")
-        p.add_argument("--seed", type=int, default=None, help="override the scenario's seed")
-        p.add_argument("--max-time", type=float, default=None, help="simulated seconds [s]")
-        p.add_argument("--set", action="append", metavar="KEY=VALUE",
-                       help="override a key, e.g. robots[0].pose=[1,2,0]")
-        p.add_argument("--out", help="write the RunResult JSON here")
+        add_scenario(p)
+        add_seed(p)
+        add_max_time(p)
+        add_set(p)
+        p.add_argument("--out", metavar="JSON", help="write the RunResult JSON here")
         p.add_argument("--plot", metavar="FILE",
                        help="write a picture of the map, tracks and events here (.png, .svg or .pdf)")
         p.add_argument("--reference", metavar="CSV",
@@ -153,9 +153,11 @@ def _reference(args: argparse.Namespace, sim: Simulation):
 @COMMANDS.register("validate")
 class Validate(Command):
     help = "check scenario, robot or experiment files without running them"
+    description = ("Load and check each file (a scenario, a robot model or an experiment, or a shipped "
+                   "scenario by name) as a run would, without running it; print ok or the first error.")
 
     def arguments(self, p: argparse.ArgumentParser) -> None:
-        p.add_argument("files", nargs="+")
+        p.add_argument("files", nargs="+", metavar="FILE", help="scenario, robot model or experiment files")
 
     def run(self, args: argparse.Namespace) -> int:
         bad = 0

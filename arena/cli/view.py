@@ -4,16 +4,21 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import sys
 
 from ..errors import ConfigError
 from ..sim import load
 from ..view import KEY_BINDINGS, PygameMissing, ViewApp, ViewUnavailable, render_screenshot
+from .options import add_max_time, add_scenario, add_seed, add_set
 from .registry import COMMANDS, Command
 from .run import (add_picture_arguments, followed_robot, picture_layers, scenario_overrides, size_argument,
                   video_recorder)
 
 __all__ = ["View"]
+
+#: SDL video drivers that draw nowhere: `arena view` says so instead of running an invisible window
+_HEADLESS_DRIVERS = frozenset({"dummy", "offscreen"})
 
 
 def _speed(text: str) -> float:
@@ -31,13 +36,13 @@ class View(Command):
     epilog = "keys:\n" + "\n".join(f"  {k:<14} {what}" for k, what in KEY_BINDINGS)
 
     def arguments(self, p: argparse.ArgumentParser) -> None:
-        p.add_argument("scenario", help="scenario YAML file")
-        p.add_argument("--seed", type=int, default=None, help="override the scenario's seed")
+        add_scenario(p)
+        add_seed(p)
         p.add_argument("--speed", type=_speed, default=1.0,
                        help="initial time warp (default 1 = real time; 'max')")
         p.add_argument("--follow", metavar="ROBOT", help="select and follow this robot")
-        p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a key of the scenario")
-        p.add_argument("--max-time", type=float, default=None, help="simulated seconds [s]")
+        add_set(p)
+        add_max_time(p)
         p.add_argument("--size", type=size_argument, default=None, help="window, picture or video size WxH [px]")
         p.add_argument("--screenshot", metavar="PNG", help="render off-screen to this PNG and exit")
         p.add_argument("--at", type=float, default=0.0,
@@ -62,6 +67,9 @@ class View(Command):
                 recorder.close()
                 print(f"video: {args.video} ({recorder.frames} frames, t={sim.t:.2f} s)")
                 return 1 if any(r.status == "error" for r in sim.robots) else 0
+            driver = os.environ.get("SDL_VIDEODRIVER", "").lower()
+            if driver in _HEADLESS_DRIVERS:   # a window there would be invisible and run on silently
+                raise ViewUnavailable(f"no display: SDL_VIDEODRIVER={driver} shows no window")
             app = ViewApp(sim, size=args.size or (960, 720), speed=args.speed, follow=args.follow,
                           close_at_end=args.close_at_end, layers=layers)
             app.open()
@@ -70,7 +78,7 @@ class View(Command):
             return 2
         except ViewUnavailable as exc:
             print(f"arena view: {exc}.\n  Render off-screen instead: arena view {args.scenario} --screenshot "
-                  f"out.png [--at SECONDS], or arena run {args.scenario} --video out.gif", file=sys.stderr)
+                  f"out.png [--at SECONDS], or record it: arena view {args.scenario} --video out.gif", file=sys.stderr)
             return 2
         app.run()
         for path in app.screenshots:

@@ -21,16 +21,17 @@ from dataclasses import dataclass, field, replace
 from types import MappingProxyType
 from typing import Any
 
+from ..controller import Controller
 from ..geometry import Pose
 from .defaults import DEFAULTS
 from .behavior import BehaviorSpec, behavior_schema
 from .registry import DRIVES, SENSORS
-from .schema import Either, Field, KeywordArgs, ListOf, Mapping, Number, Pose as PoseSpec, Str, Typed, Vec
+from .schema import Ctx, Either, Field, KeywordArgs, ListOf, Mapping, Number, Pose as PoseSpec, Spec, Str, Typed, Vec
 from .specs import Build, Params, Source, dump, frozen, spec_dict
 from .world import PLACEMENT_KEYS, ShapeOf
 
-__all__ = ["DriveSpec", "SensorSpec", "ModelSpec", "ControllerRef", "RobotSpec", "robot_model_schema",
-           "robot_schema"]
+__all__ = ["DriveSpec", "SensorSpec", "ModelSpec", "ControllerRef", "RobotSpec", "PyController",
+           "robot_model_schema", "robot_schema"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -129,23 +130,25 @@ class ModelSpec:
 
 @dataclass(frozen=True, eq=False)
 class ControllerRef:
-    """A robot's controller: ``ref`` (``module:Class`` or ``file.py:Class``), ``params``, ``rate``."""
+    """A robot's controller: ``ref`` (a shipped controller's name, ``module:Class``,
+    ``file.py:Class``, or from Python a Controller object or class or a function),
+    ``params``, ``rate``."""
 
-    ref: str
+    ref: Any
     params: MappingProxyType = field(default_factory=lambda: MappingProxyType({}))
     rate: float | None = None
     source: Source = field(default_factory=Source)
 
     @classmethod
     def build(cls, checked: Any, source: Source) -> "ControllerRef":
-        if isinstance(checked, str):
+        if not isinstance(checked, dict):     # a name, or a controller given in Python
             return cls(checked, MappingProxyType({}), None, source)
         return cls(checked["class"], frozen(checked["params"]), checked["rate"], source)
 
     def to_dict(self) -> Any:
         if not self.params and self.rate is None:
-            return self.ref
-        out: dict[str, Any] = {"class": self.ref}
+            return _ref_text(self.ref)
+        out: dict[str, Any] = {"class": _ref_text(self.ref)}
         if self.params:
             out["params"] = dump(KeywordArgs(), dict(self.params))
         if self.rate is not None:
@@ -214,11 +217,40 @@ def robot_model_schema() -> Build:
     }, name="robot model"), ModelSpec.build)
 
 
+class PyController(Spec):
+    """A controller given in Python, in a scenario built as a dict: a :class:`~arena.Controller`
+    object or class, or a function ``step(obs)``."""
+
+    expected = "a Controller object or class, or a function step(obs)"
+
+    def check(self, value: Any, ctx: Ctx) -> Any:
+        if isinstance(value, Controller) or (callable(value) and not isinstance(value, (str, bytes))):
+            return value
+        raise self.fail(ctx, value)
+
+
 _CONTROLLER = Either((
-    Mapping({"class": Field(Str()), "params": Field(KeywordArgs(), {}),
+    Mapping({"class": Field(Either((Str(), PyController()), "a controller's name, 'module:Class' or "
+                                                            "'file.py:Class'")),
+             "params": Field(KeywordArgs(), {}),
              "rate": Field(Number(gt=0), None)}),
     Str(),
-), "'module:Class' or {class: 'module:Class', params: {...}}")
+    PyController(),
+), "a shipped controller's name (bug2), 'module:Class', 'file.py:Class' or {class: ..., params: {...}} "
+   "(from Python also a Controller object or class, or a function)")
+
+
+def _ref_text(ref: Any) -> Any:
+    """A Python controller as a file would name it (``module:Class``) when it can be imported
+    by that name; else the object itself (such a scenario cannot be written to a file)."""
+    if isinstance(ref, str):
+        return ref
+    target = ref if callable(ref) and not isinstance(ref, Controller) else None
+    module = getattr(target, "__module__", None)
+    qualname = getattr(target, "__qualname__", "")
+    if module and module != "__main__" and qualname and "<" not in qualname:
+        return f"{module}:{qualname}"
+    return ref
 
 
 def robot_schema() -> Build:

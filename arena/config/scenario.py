@@ -1,8 +1,8 @@
 """Scenario files: schema, includes, ``--set`` overrides, and the typed scenario they give.
 
 The pipeline: read the YAML with line numbers → resolve includes (``world:`` and ``model:``
-given as paths, relative to the file naming them) → apply ``--set`` overrides (a path they set, such
-as ``robots[0].model=robots/r.yaml``, is read as it would be in the file) → validate
+given as paths, relative to the file naming them, or as short names of shipped files:
+:mod:`.resources`) → apply ``--set`` overrides → validate
 against the schema composed from what is registered (drives, sensors, shapes, and the
 sections services add, such as ``game:``), which builds the typed specs as it goes (defaults
 filled, ``_deg`` → radians) → check the scenario as a whole (:mod:`.checks`: robots placed in
@@ -34,6 +34,7 @@ from ..errors import ConfigError
 from .checks import check_behaviors, check_placement, check_sections
 from .defaults import DEFAULTS
 from .registry import SECTIONS
+from .resources import resolve
 from .robot import RobotSpec, robot_model_schema, robot_schema
 from .schema import Bool, Ctx, Field, ListOf, Mapping, Number, Str, describe
 from .specs import Build, Source, dump, spec_dict
@@ -147,16 +148,14 @@ def scenario_schema() -> Build:
 # includes ---------------------------------------------------------------------------------------
 
 def _load_ref(container: Any, key: Any, path_text: Any, what: str, ctx_path: str,
-              chain: tuple[str, ...] = ()) -> Any:
+              chain: tuple[str, ...] = (), kind: str = "worlds") -> Any:
     file = getattr(container, "file", None)
     line = container.line_of(key) if hasattr(container, "line_of") else None
     if not isinstance(path_text, str) or not path_text:
         raise ConfigError(f"expected a path to a {what} file or an inline mapping", file=file,
                           key=ctx_path, line=line, found=repr(path_text))
-    path = Path(path_text)
-    if not path.is_absolute():
-        base = Path(file).parent if file and not file.startswith("<") else Path.cwd()
-        path = base / path
+    base = Path(file).parent if file and not file.startswith("<") else Path.cwd()
+    path = resolve(path_text, kind, base, file=file, key=ctx_path, line=line)
     if "\0" not in path_text and any(_same_file(path, f) for f in chain):
         raise ConfigError("include cycle: " + " -> ".join([*chain, str(path)]), file=file, key=ctx_path,
                           line=line)
@@ -186,7 +185,7 @@ def resolve_includes(doc: Any, *, depth: int = 0, chain: tuple[str, ...] = ()) -
         raise ConfigError("includes nested deeper than 8 files: " + " -> ".join(chain), file=here)
     world = doc.get("world")
     if isinstance(world, str):
-        inc = _load_ref(doc, "world", world, "world", "world", chain)
+        inc = _load_ref(doc, "world", world, "world", "world", chain, kind="worlds")
         # a scenario file names its world under `world:`; a world file is the world itself
         if "world" in inc:
             inc = resolve_includes(inc, depth=depth + 1, chain=chain)["world"]
@@ -196,7 +195,7 @@ def resolve_includes(doc: Any, *, depth: int = 0, chain: tuple[str, ...] = ()) -
         for i, robot in enumerate(robots):
             if isinstance(robot, dict) and isinstance(robot.get("model"), str):
                 robot["model"] = _load_ref(robot, "model", robot["model"], "robot model",
-                                           f"robots[{i}].model")
+                                           f"robots[{i}].model", kind="robots")
     return doc
 
 
@@ -311,8 +310,9 @@ def _finish(doc: Any, file: str | None, overrides: dict[str, Any] | None) -> Sce
 
 
 def load_scenario(path: str | Path, overrides: dict[str, Any] | None = None) -> ScenarioSpec:
-    """Read, resolve, override, validate and check a scenario file."""
-    path = Path(path)
+    """Read, resolve, override, validate and check a scenario file: a path, or a shipped
+    scenario's short name (``demo``, ``nav/open_01``: :mod:`arena.config.resources`)."""
+    path = resolve(path, "worlds")
     return _finish(load_file(path), str(path), overrides)
 
 
@@ -322,7 +322,22 @@ def load_scenario_text(text: str, overrides: dict[str, Any] | None = None,
     return _finish(loads(text, file=file), file, overrides)
 
 
+def _copy_plain(value: Any) -> Any:
+    """A copy of the mappings and lists of ``value``; anything else (a controller object given
+    in Python) is kept as it is, not copied."""
+    if isinstance(value, (dict, list)):
+        out = copy.copy(value)    # a YDict/YList keeps its file and lines
+        for key in (out.keys() if isinstance(out, dict) else range(len(out))):
+            out[key] = _copy_plain(out[key])
+        return out
+    if isinstance(value, tuple):   # (x, y, heading) from Python: a list, as a file gives it
+        return [_copy_plain(v) for v in value]
+    return value
+
+
 def scenario_from_dict(doc: dict[str, Any], overrides: dict[str, Any] | None = None,
                        file: str = "<dict>") -> ScenarioSpec:
-    """Like :func:`load_scenario` for a mapping in the form of the files (``spec.to_dict()``)."""
-    return _finish(copy.deepcopy(doc), file, overrides)
+    """Like :func:`load_scenario` for a mapping in the form of the files (``spec.to_dict()``);
+    a robot's ``controller`` (or its ``class``) may also be a Controller object or class, or a
+    function ``step(obs)``: the object itself is used, not a copy."""
+    return _finish(_copy_plain(doc), file, overrides)

@@ -23,6 +23,7 @@ from pathlib import Path
 from typing import Any, Callable, Mapping as TMapping
 
 from ..errors import ConfigError
+from .resources import resolve
 
 __all__ = [
     "REQUIRED", "Ctx", "Spec", "Field", "Number", "Bool", "Str", "Vec", "Pose", "ListOf",
@@ -329,9 +330,12 @@ class Pose(Spec):
 
 @dataclass
 class FilePath(Spec):
-    """A path relative to the file that names it; it must exist."""
+    """A path relative to the file that names it; it must exist. With ``shipped`` (a kind of
+    :mod:`arena.config.resources`: ``"maps"``, ``"robots"``) it may also be a short name of a
+    shipped file, and a missing file's error lists every place it looked."""
 
     must_exist: bool = True
+    shipped: str | None = None
     expected = "a file path"
 
     def check(self, value: Any, ctx: Ctx) -> Any:
@@ -339,9 +343,12 @@ class FilePath(Spec):
             raise self.fail(ctx, value)
         if "\0" in value:
             raise ctx.error("a file path must not contain a null byte")
-        path = Path(value)
-        if not path.is_absolute():
-            path = ctx.base_dir / path
+        if self.shipped is not None and self.must_exist:
+            path = resolve(value, self.shipped, ctx.base_dir, file=ctx.file, key=ctx.path or None, line=ctx.line)
+        else:
+            path = Path(value)
+            if not path.is_absolute():
+                path = ctx.base_dir / path
         if self.must_exist and not path.is_file():
             if path.exists():   # a directory, a device, a FIFO: never opened
                 raise ctx.error(f"not a regular file: {path}")

@@ -304,7 +304,7 @@ def world_schema() -> Build:
                                       "when size is left out)"),
         "border": Field(Bool(), DEFAULTS["border"]),
         "border_thickness": Field(Number(gt=0), DEFAULTS["border_thickness"]),
-        "map": Field(Build(Either((FilePath(), MAP_SCHEMA), "a path to a ROS map YAML or an inline map"),
+        "map": Field(Build(Either((FilePath(shipped="maps"), MAP_SCHEMA), "a path to a ROS map YAML or an inline map"),
                            MapSpec.build), None),
         "obstacles": Field(ListOf(Build(ShapeOf(OBSTACLE_FIELDS, "obstacle type"), ObstacleSpec.build)), []),
         "zones": Field(ListOf(Build(ShapeOf(ZONE_FIELDS, "zone type"), ZoneSpec.build)), []),

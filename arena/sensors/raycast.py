@@ -40,6 +40,8 @@ from typing import TYPE_CHECKING, Any, NamedTuple, Sequence
 import numpy as np
 import pymunk
 
+from ..config.resources import install_command
+
 if TYPE_CHECKING:  # pragma: no cover
     from ..world import World
 
@@ -980,7 +982,7 @@ class RayCaster:
         if backend not in ("numba", "numpy"):
             raise ValueError(f"unknown ray-cast backend {backend!r}")
         if backend == "numba" and not HAVE_NUMBA:
-            raise ValueError("the numba backend needs numba (pip install 'arena[fast]')")
+            raise ValueError(f"the numba backend needs numba ({install_command('fast')})")
         self.world = world
         self.backend = backend
         self.segments = np.ascontiguousarray(world.static_segments, dtype=np.float64).reshape(-1, 4)

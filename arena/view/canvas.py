@@ -1,7 +1,7 @@
 """pygame for the view: importing it quietly, finding a display, and the draw protocol's
 canvas on a pygame Surface (:class:`PygameCanvas`).
 
-pygame is an optional extra (``pip install -e '.[view]'``): it is imported when a canvas or
+pygame is an optional extra (``pip install 'arena-robotics[view]'``): it is imported when a canvas or
 a window is made, so this module imports without it.
 """
 
@@ -15,12 +15,12 @@ from typing import Any
 
 import numpy as np
 
+from ..config.resources import install_command
 from ..draw import FONT_FAMILIES, Camera, Canvas, resolve_color
 from ..errors import ArenaError
 
 __all__ = ["PygameCanvas", "ViewUnavailable", "PygameMissing", "display_problem", "pygame_module", "font", "font_path"]
 
-_INSTALL_HINT = "pygame is not installed: pip install -e '.[view]'"
 
 
 class ViewUnavailable(ArenaError):
@@ -38,7 +38,7 @@ def pygame_module():
     try:
         import pygame
     except ImportError:
-        raise PygameMissing(_INSTALL_HINT) from None
+        raise PygameMissing(f"pygame is not installed: {install_command('view')}") from None
     if not pygame.font.get_init():
         pygame.font.init()
     return pygame
