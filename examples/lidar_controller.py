@@ -23,12 +23,14 @@ class FollowTheGap(arena.Controller):
 
     rate = 10.0   # [Hz]
 
-    def __init__(self, speed: float = 0.5, safe: float = 0.7, widen_deg: float = 12.0) -> None:
+    def __init__(self, speed: float = 0.5, safe: float = 0.7, widen_deg: float = 30.0, stick: float = 1.0) -> None:
         self.speed = speed          # [m/s]
         self.safe = safe            # [m] a beam shorter than this is blocked
         self.widen_deg = widen_deg  # [deg] keep this far (in bearing) from a blocked beam
+        self.stick = stick          # weight of keeping the last chosen heading
 
     def reset(self, robot: arena.RobotInfo) -> None:
+        self.last = None                                # the world heading chosen last step
         self.lidar = robot.sensor_of_type("lidar")     # the name of the robot's lidar
         self.pose = robot.sensor_of_type("pose")
 
@@ -47,7 +49,14 @@ class FollowTheGap(arena.Controller):
         open_beams = np.convolve(wrapped, window, mode="valid") == 0
         if not open_beams.any():
             return arena.Twist(0.0, 1.0)                   # boxed in: turn on the spot
-        wanted = bearings[open_beams][np.argmin(np.abs(wrap_angle(bearings[open_beams] - goal_bearing)))]
+        # the open beam nearest the goal's bearing, and (so that it does not dither between
+        # two gaps) nearest the heading it chose last time
+        candidates = bearings[open_beams]
+        cost = np.abs(wrap_angle(candidates - goal_bearing))
+        if self.last is not None:
+            cost = cost + self.stick * np.abs(wrap_angle(candidates + theta - self.last))
+        wanted = candidates[np.argmin(cost)]
+        self.last = wrap_angle(wanted + theta)          # in the world frame
         ahead = scan.ranges[np.abs(bearings) < 0.4].min()
         v = self.speed * max(0.0, math.cos(wanted)) * min(1.0, ahead / (2 * self.safe))
         return arena.Twist(v, 2.5 * wanted)

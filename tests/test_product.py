@@ -389,9 +389,10 @@ def test_example_first_controller(capsys):
     assert result.robots["r1"].status == "reached_goal"
 
 
-def test_example_lidar_controller(capsys):
-    result = _example("lidar_controller").main()
-    assert result.robots["r1"].status == "reached_goal"
+@pytest.mark.parametrize("world", ["nav/open_01", "nav/open_14", "nav/comb_5"])
+def test_example_lidar_controller(world, capsys):
+    result = _example("lidar_controller").main(world)
+    assert result.robots["r1"].status == "reached_goal" and result.robots["r1"].collisions == 0
 
 
 def test_example_batch_comparison(tmp_path, capsys):

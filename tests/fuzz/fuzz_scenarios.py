@@ -41,7 +41,7 @@ def _warm_up() -> None:
 
     import arena  # noqa: F401
     for module in sorted((REPO / "controllers").glob("*.py")):
-        importlib.import_module(f"controllers.{module.stem}")
+        importlib.import_module(f"arena.controllers.{module.stem}")   # as the scenarios name them
 
 
 def _vm_size() -> int:
