@@ -35,7 +35,7 @@ gallery: $(STAMP)
 
 # the documentation site (mkdocs.yml): reference pages generated from the schemas, --strict
 docs: $(STAMP)
-	$(BIN)/mkdocs build --strict
+	NO_MKDOCS_2_WARNING=1 DISABLE_MKDOCS_2_WARNING=true $(BIN)/mkdocs build --strict
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_core.py

@@ -1,0 +1,59 @@
+site_name: arena
+site_description: A 2D robot simulator and arena game engine (McGough, Robotics)
+repo_name: arena
+docs_dir: docs
+site_dir: site
+strict: true
+exclude_docs: |
+  reference/gen_pages.py
+
+theme:
+  name: material
+  features:
+    - navigation.sections
+    - navigation.top
+    - content.code.copy
+  palette:
+    - scheme: default
+      toggle: {icon: material/brightness-7, name: dark mode}
+    - scheme: slate
+      toggle: {icon: material/brightness-4, name: light mode}
+
+plugins:
+  - search
+  - gen-files:
+      scripts:
+        - docs/reference/gen_pages.py
+  - mkdocstrings:
+      default_handler: python
+      handlers:
+        python:
+          options:
+            docstring_style: google
+            show_source: false
+            show_root_heading: true
+            members_order: source
+            filters: ["!^_"]
+
+markdown_extensions:
+  - admonition
+  - tables
+  - toc:
+      permalink: true
+  - pymdownx.highlight
+  - pymdownx.superfences
+
+nav:
+  - Home: index.md
+  - Architecture: architecture.md
+  - Reference:
+      - Command line: reference/cli.md
+      - Scenario keys: reference/keys/scenario.md
+      - World keys: reference/keys/world.md
+      - Robot keys: reference/keys/robot.md
+      - Drive keys: reference/keys/drives.md
+      - Sensor keys: reference/keys/sensors.md
+      - Shape keys: reference/keys/shapes.md
+      - Scenario sections: reference/keys/sections.md
+      - Experiment keys: reference/keys/experiment.md
+      - Python API: reference/api.md
