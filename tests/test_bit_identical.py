@@ -263,7 +263,7 @@ def _self_fingerprint(name: str) -> str:
     h = hashlib.sha256()
     if name.startswith("bench_core"):
         import arena.bench
-        from controllers.basic_motion import Constant
+        from arena.controllers.basic_motion import Constant
         h.update(inspect.getsource(arena.bench.core_scenario).encode())
         h.update(repr(arena.bench._MODEL).encode())
         h.update(inspect.getsource(Constant).encode())

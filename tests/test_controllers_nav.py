@@ -284,7 +284,7 @@ robots:
 def test_open_fields_tangent_bug_shorter_than_bug2_shorter_than_bug1(capsys):
     """§4.3.5 over 20 seeded fields of convex obstacles: mean path tangent bug < Bug 2 <
     Bug 1; wave-front's driven path is within 5 % of the grid's shortest path."""
-    from controllers.wavefront import path_length, plan_on_grid
+    from arena.controllers.wavefront import path_length, plan_on_grid
     lengths = {"bug1:Bug1": [], "bug2:Bug2": [], "tangent_bug:TangentBug": []}
     for seed in range(1, 21):
         world = f"open_{seed:02d}"

@@ -10,7 +10,7 @@ import pytest
 
 import arena
 from arena.cli import main
-from controllers.drive_demos import Script, parse_step
+from arena.controllers.drive_demos import Script, parse_step
 
 WORLDS = ("mecanum_square", "ackermann_figure8", "ackermann_three_point", "ddd_free_pivots",
           "ddd_locked_pivots", "fws_spin", "fws_six_step")

@@ -9,12 +9,12 @@ import numpy as np
 from hypothesis import given, settings, strategies as st
 
 from arena.sensors.readings import Bump
-from controllers._boundary import BoundaryFollower
-from controllers._nav import steer_twist
-from controllers.potential_field import attractive_force, repulsive_force
-from controllers.spline_follow import hermite, spline_points
-from controllers.tangent_bug import discontinuities
-from controllers.wavefront import brushfire, descend, wave_fill
+from arena.controllers._boundary import BoundaryFollower
+from arena.controllers._nav import steer_twist
+from arena.controllers.potential_field import attractive_force, repulsive_force
+from arena.controllers.spline_follow import hermite, spline_points
+from arena.controllers.tangent_bug import discontinuities
+from arena.controllers.wavefront import brushfire, descend, wave_fill
 
 
 def _dijkstra(occ: np.ndarray, goal: tuple[int, int]) -> np.ndarray:

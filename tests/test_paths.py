@@ -21,11 +21,11 @@ from hypothesis import HealthCheck, assume, given, settings, strategies as st
 import arena
 from arena.cli import main
 from arena.drives import MecanumWheels
-from controllers.basic_motion import Figure8, figure8_derivatives
-from controllers.drive_demos import Script, scale_rates
-from controllers.path_ik import ParametricPath, PathIK, curvature
-from controllers.sequence import Sequence
-from controllers.waypoints import HeadingPID
+from arena.controllers.basic_motion import Figure8, figure8_derivatives
+from arena.controllers.drive_demos import Script, scale_rates
+from arena.controllers.path_ik import ParametricPath, PathIK, curvature
+from arena.controllers.sequence import Sequence
+from arena.controllers.waypoints import HeadingPID
 
 REPO = Path(__file__).resolve().parent.parent
 ROBOTS = REPO / "robots"
