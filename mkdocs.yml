@@ -42,10 +42,36 @@ markdown_extensions:
       permalink: true
   - pymdownx.highlight
   - pymdownx.superfences
+  - pymdownx.snippets:          # --8<-- "examples/x.py": the page shows the file as it is
+      base_path: ["."]
+      check_paths: true
 
 nav:
   - Home: index.md
+  - Quickstart: quickstart.md
+  - Install: install.md
+  - Tutorials:
+      - A lidar controller: tutorials/lidar.md
+      - A bug comparison: tutorials/bug_comparison.md
+      - A game: tutorials/game.md
+      - Gymnasium training: tutorials/gym.md
+  - Guides:
+      - Scenarios, worlds and robots: guide/scenarios.md
+      - Drive systems: guide/drives.md
+      - Sensors: guide/sensors.md
+      - Navigation controllers: guide/navigation.md
+      - Batch experiments: guide/batch.md
+      - Live view and rendering: guide/view.md
+      - Games: guide/games.md
+      - Gymnasium: guide/gym.md
+      - Many agents: many-agents.md
+      - Pictures for a paper: pictures.md
+      - The book's exercises: book_exercises.md
+      - Speed: guide/speed.md
+  - Gallery: gallery.md
   - Architecture: architecture.md
+  - Design decisions: design.md
+  - Development: development.md
   - Reference:
       - Command line: reference/cli.md
       - Scenario keys: reference/keys/scenario.md

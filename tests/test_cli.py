@@ -166,9 +166,9 @@ def _doc_block(text: str, lang: str, contains: str) -> str:
     raise AssertionError(f"no {lang} block with {contains!r}")
 
 
-def test_readme_controller_example_runs_as_documented(repo, tmp_path, capsys):
-    """The README's controller example gives the output printed there."""
-    doc = (repo / "README.md").read_text()
+def test_guide_controller_example_runs_as_documented(repo, tmp_path, capsys):
+    """The guide's controller example gives the output printed there."""
+    doc = (repo / "docs" / "guide" / "scenarios.md").read_text()
     (tmp_path / "worlds").mkdir()
     (tmp_path / "robots").mkdir()
     (tmp_path / "robots/diff_bump.yaml").write_text((repo / "robots/diff_bump.yaml").read_text())

@@ -296,7 +296,7 @@ def backend() -> str:
     if choice not in ("numba", "numpy"):
         raise ValueError(f"ARENA_ORCA must be 'numba' or 'numpy', not {choice!r}")
     if choice == "numba" and not HAVE_NUMBA:
-        raise ValueError("ARENA_ORCA=numba needs numba (pip install 'arena[fast]')")
+        raise ValueError("ARENA_ORCA=numba needs numba (pip install 'arena-robotics[fast]')")
     return choice
 
 
