@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from ..gallery import REPO, build_gallery
+from .options import add_workers
 from .registry import COMMANDS, Command
 
 __all__ = ["Gallery"]
@@ -19,7 +20,7 @@ class Gallery(Command):
     def arguments(self, p: argparse.ArgumentParser) -> None:
         p.add_argument("--docs", default=str(REPO / "docs"), metavar="DIR", help="the docs folder (default: docs/)")
         p.add_argument("--quick", action="store_true", help="fewer batch runs and a shorter video")
-        p.add_argument("--workers", type=int, default=None, help="batch worker processes (default: one per core)")
+        add_workers(p)
 
     def run(self, args: argparse.Namespace) -> int:
         print(f"gallery: {build_gallery(args.docs, quick=args.quick, workers=args.workers)}")
