@@ -80,6 +80,7 @@ nav:
       - Drive keys: reference/keys/drives.md
       - Sensor keys: reference/keys/sensors.md
       - Shape keys: reference/keys/shapes.md
+      - Behaviour keys: reference/keys/behaviors.md
       - Scenario sections: reference/keys/sections.md
       - Experiment keys: reference/keys/experiment.md
       - Python API: reference/api.md

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-from arena.config.registry import DRIVES, SENSORS, SHAPES
+from arena.config.registry import BEHAVIORS, DRIVES, SENSORS, SHAPES
 from arena.config.robot import robot_model_schema
 
 REPO = Path(__file__).resolve().parent.parent
@@ -26,7 +26,8 @@ def pages() -> dict[str, str]:
     return runpy.run_path(str(REPO / "docs" / "reference" / "gen_pages.py"), run_name="gen_pages")["pages"]()
 
 
-@pytest.mark.parametrize("registry, page", [(DRIVES, "drives"), (SENSORS, "sensors"), (SHAPES, "shapes")])
+@pytest.mark.parametrize("registry, page", [(DRIVES, "drives"), (SENSORS, "sensors"), (SHAPES, "shapes"),
+                                            (BEHAVIORS, "behaviors")])
 def test_every_registered_type_and_key_is_on_its_page(pages, registry, page):
     text = pages[f"reference/keys/{page}.md"]
     for name in registry.names():

@@ -1,5 +1,5 @@
 """``arena list KIND``: what arena ships (scenarios, robots, maps, experiments, controllers)
-and what a file may name (drives, sensors, shapes), one line each.
+and what a file may name (drives, sensors, shapes, behaviours), one line each.
 
 Descriptions come from where the things describe themselves: a YAML file's header comment
 (or its ``description:``), a controller's class docstring, a plugin's module docstring (its
@@ -20,7 +20,7 @@ import sys
 from pathlib import Path
 from typing import Callable
 
-from ..config.registry import DRIVES, SENSORS, SHAPES, Registry
+from ..config.registry import BEHAVIORS, DRIVES, SENSORS, SHAPES, Registry
 from ..config.resources import shipped_dir, shipped_names
 from ..config.yamlio import load_file
 from ..controller import shipped_controllers
@@ -111,6 +111,8 @@ LISTS: dict[str, tuple[str, Callable[[], list[tuple[str, str]]], str]] = {
     "drives": ("drive type", _plugins(DRIVES), "`drive: {type: NAME, ...}` in a robot model"),
     "sensors": ("sensor type", _plugins(SENSORS), "`sensors: [{type: NAME, ...}]` in a robot model"),
     "shapes": ("shape type", _plugins(SHAPES), "`{type: NAME, ...}` for an obstacle, a zone or a robot's shape"),
+    "behaviors": ("behaviour type", _plugins(BEHAVIORS), "`behavior: {type: NAME, ...}` on an obstacle, or on a "
+                                                          "robot instead of a controller"),
 }
 
 
@@ -125,7 +127,8 @@ def listing(kind: str) -> list[tuple[str, str]]:
 
 @COMMANDS.register("list")
 class List(Command):
-    help = "list the shipped scenarios, robots, controllers, maps, experiments; drives, sensors, shapes"
+    help = ("list the shipped scenarios, robots, controllers, maps, experiments; drives, sensors, shapes, "
+            "behaviors")
     description = ("List what arena ships and what a file may name, one line each; a shipped file is "
                    "named by the short name in the first column.")
 

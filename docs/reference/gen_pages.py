@@ -18,7 +18,7 @@ from arena.batch.schema import experiment_schema
 from arena.cli import build_parser
 from arena.cli.listing import listing
 from arena.config.maps import MAP_SCHEMA
-from arena.config.registry import DRIVES, SECTIONS, SENSORS, SHAPES
+from arena.config.registry import BEHAVIORS, DRIVES, SECTIONS, SENSORS, SHAPES
 from arena.config.robot import robot_model_schema, robot_schema
 from arena.config.scenario import scenario_schema
 from arena.config.schema import REQUIRED, Either, Field, ListOf, Mapping, Spec, Typed
@@ -182,6 +182,9 @@ def pages() -> dict[str, str]:
         "reference/keys/shapes.md": _registry_page(
             "Shape keys", _GENERATED + "\n\nThe shapes of obstacles, zones and robots (`arena list shapes`).",
             SHAPES, "shapes", "obstacles[]"),
+        "reference/keys/behaviors.md": _registry_page(
+            "Behaviour keys", _GENERATED + "\n\nWhat moves an obstacle, or a robot instead of a controller "
+            "(`arena list behaviors`).", BEHAVIORS, "behaviors", "behavior"),
         "reference/keys/experiment.md": experiment,
         "reference/cli.md": _cli_page(),
     }
