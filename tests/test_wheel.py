@@ -98,6 +98,8 @@ def test_the_wheel_installs_and_runs_outside_the_checkout(dist, tmp_path):
                                     "  - {pose: [1, 5, 0], goal: [13, 5], model: nav_lidar, controller: tangent_bug}\n")
     mine = _run([arena_cmd, "run", "mine.yaml"], cwd=work, env=env).stdout
     assert "mine  seed 0  t=3.00s" in mine
+    _run([arena_cmd, "init", "starter"], cwd=work, env=env)      # the starter files run as they are
+    assert "reached_goal" in _run([arena_cmd, "run", "starter/scenario.yaml"], cwd=work, env=env).stdout
     old_style = _run([arena_cmd, "run", "worlds/nav/maze.yaml", "--max-time", "2"], cwd=work, env=env).stdout
     assert "maze" in old_style
     probe = _run([venv / "bin" / "python", "-c",
