@@ -23,7 +23,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import _book  # noqa: E402
 
 from ch17_brushfire import OBSTACLES  # noqa: E402
-from controllers._grid import wave_fill  # noqa: E402
+from arena.controllers._grid import wave_fill  # noqa: E402
 
 ROBOT = str(Path(__file__).resolve().parents[2] / "robots" / "nav_bump.yaml")
 START, GOAL = (1.0, 1.0), (14.0, 8.0)

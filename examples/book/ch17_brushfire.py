@@ -21,7 +21,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import _book  # noqa: E402
 
 import arena  # noqa: E402
-from controllers._grid import brushfire_regions, gvd_cells, label_obstacles  # noqa: E402
+from arena.controllers._grid import brushfire_regions, gvd_cells, label_obstacles  # noqa: E402
 
 RESOLUTION = 0.25
 OBSTACLES = [{"type": "circle", "center": [4, 5], "radius": 2}, {"type": "circle", "center": [11, 5], "radius": 2},
