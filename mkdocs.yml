@@ -72,6 +72,7 @@ nav:
   - Architecture: architecture.md
   - Design decisions: design.md
   - Development: development.md
+  - Reliability: reliability.md
   - Reference:
       - Command line: reference/cli.md
       - Scenario keys: reference/keys/scenario.md

@@ -30,7 +30,7 @@ from .errors import ControllerError
 from .geometry import Pose
 
 __all__ = ["Twist", "Wheels", "Done", "Controller", "Observation", "RobotInfo", "load_controller",
-           "controller_ref", "shipped_controllers", "FunctionController", "STATUSES", "SHIPPED"]
+           "import_controller", "controller_ref", "shipped_controllers", "FunctionController", "STATUSES", "SHIPPED"]
 
 STATUSES = ("reached_goal", "unreachable", "gave_up", "timeout", "error", "done", "running")
 
@@ -305,7 +305,14 @@ def _import_target(ref: str, base_dir: Path) -> Any:
                               + (f" (did you mean {hint[0]!r}?)" if hint else "")) from None
 
 
-def load_controller(ref: Any, params: dict[str, Any] | None = None, base_dir: Path | None = None) -> Controller:
+def import_controller(ref: str, base_dir: Path | None = None) -> Any:
+    """The class or function a name (``"bug2"``), ``"module:Class"`` or ``"file.py:Class"``
+    names (imported: the module's code runs); raises ControllerError when it cannot be found."""
+    return _import_target(ref, base_dir or Path.cwd())
+
+
+def load_controller(ref: Any, params: dict[str, Any] | None = None, base_dir: Path | None = None,
+                    name: str | None = None) -> Controller:
     """A controller from a shipped controller's short name (``"bug2"``), ``"module:Class"``,
     ``"file.py:Class"`` (relative to ``base_dir``), a Controller class, a function
     ``step(obs)``, or a Controller object (returned as it is; it takes no ``params``).
@@ -322,13 +329,22 @@ def load_controller(ref: Any, params: dict[str, Any] | None = None, base_dir: Pa
                                   "give its class instead, or build it with them")
         return ref
     target = _import_target(ref, base_dir or Path.cwd()) if isinstance(ref, str) else ref
+    name = name or (ref if isinstance(ref, str) else getattr(ref, "__name__", repr(ref)))
+    if inspect.isclass(target) and not issubclass(target, Controller):
+        raise ControllerError(f"{name!r} is a class but not an arena.Controller subclass")
+    if not inspect.isclass(target) and not callable(target):
+        raise ControllerError(f"{name!r} is neither a Controller subclass nor a function")
     try:
-        if inspect.isclass(target) and issubclass(target, Controller):
-            return target(**params)
         if inspect.isclass(target):
-            raise ControllerError(f"{ref!r} is a class but not an arena.Controller subclass")
-        if callable(target):
-            return FunctionController(target, **params)
+            return target(**params)
+        return FunctionController(target, **params)
     except TypeError as exc:
-        raise ControllerError(f"bad params for controller {ref!r}: {exc}") from exc
-    raise ControllerError(f"{ref!r} is neither a Controller subclass nor a function")
+        raise ControllerError(f"bad params for controller {name!r}: {_text(exc)}") from exc
+
+
+def _text(exc: BaseException) -> str:
+    """``str(exc)``, or its class name when its ``__str__`` raises (a user's exception may)."""
+    try:
+        return str(exc)
+    except Exception:  # noqa: BLE001
+        return f"{type(exc).__name__} (its message cannot be shown)"

@@ -107,6 +107,7 @@ class Robot:
         self.error: str | None = None
         self.last_command: Any = None
         self._last_xy = (self.start.x, self.start.y)
+        self.last_finite_pose = (self.start.x, self.start.y, self.start.theta)
 
     @property
     def pose(self) -> tuple[float, float, float]:
@@ -196,9 +197,14 @@ class Robot:
         self.apply_twist(0.0, 0.0, 0.0)
 
     def track_path(self) -> None:
-        x, y, _ = self.pose
+        pose = self.pose
+        x, y = pose[0], pose[1]
         self.path_length += math.hypot(x - self._last_xy[0], y - self._last_xy[1])
         self._last_xy = (x, y)
+        self.last_finite_pose = pose
+
+    #: the pose at the end of the last step (finite: the simulation checks every pose it reads)
+    last_finite_pose: tuple[float, float, float]
 
     def sensor_specs(self) -> dict[str, SensorSpec]:
         """Sensor name -> its spec (a read-only mapping of its keys, ``type`` among them)."""

@@ -32,8 +32,11 @@ from .config.registry import SECTIONS
 from .config.robot import ControllerRef
 from .config.scenario import ScenarioSpec, load_scenario, load_scenario_text, scenario_from_dict
 from .drives.limits import LimitWarning
-from .controller import STATUSES, Controller, Done, FunctionController, Observation, RobotInfo, load_controller
+from .config.params import check_params
+from .controller import (STATUSES, Controller, Done, FunctionController, Observation, RobotInfo, import_controller,
+                         load_controller)
 from .errors import ControllerError
+from .guard import fault_text, time_limit
 from .recording import RobotResult, RunResult, SensorLog, Trajectory
 from .robot import Robot
 from .sensors.frame import SensingFrame
@@ -42,6 +45,10 @@ from .world import COLLISION_ROBOT, World
 __all__ = ["Simulation", "load", "load_text"]
 
 MAX_EVENTS = 100_000
+#: physics sub-steps per step at most: a scenario that would need more is refused at load
+MAX_SUBSTEPS = 128
+#: [m] the reach of a body thinner than this is taken as this (the smallest shape is 1 mm)
+MIN_REACH = 1e-3
 
 
 class Simulation:
@@ -53,7 +60,8 @@ class Simulation:
     bit-identical across repeats and processes.
     """
 
-    def __init__(self, scenario: ScenarioSpec | dict[str, Any], seed: int | None = None) -> None:
+    def __init__(self, scenario: ScenarioSpec | dict[str, Any], seed: int | None = None,
+                 wall_limit: float | None = None, controllers: bool = True) -> None:
         if not isinstance(scenario, ScenarioSpec):   # a mapping in the form of the files
             scenario = scenario_from_dict(scenario)
         self.seed = int(scenario.seed if seed is None else seed)
@@ -83,6 +91,9 @@ class Simulation:
         self.wall_time = 0.0
         self.teleop: dict[str, Any] = {}   # robot name -> command overriding its controller (live view)
         self._warned: set[str] = set()     # robots already warned about their limited commands
+        #: [s] wall-clock limit of each controller call and of :meth:`run` (None: none)
+        self.wall_limit: float | None = wall_limit
+        self._deadline: float | None = None
 
         robot_seeds = np.random.SeedSequence(self.seed).spawn(len(scenario.robots))
         self.robots: list[Robot] = []
@@ -95,7 +106,8 @@ class Simulation:
             self.robots.append(robot)
             if spec.behavior is not None:   # the behaviour draws from the controller's stream
                 behavior_rngs[i] = np.random.default_rng(streams[n_sensors])
-            self._setup_controller(robot, spec.controller, np.random.default_rng(streams[n_sensors]))
+            if controllers:   # False: build everything but run no user code (``arena validate --no-import``)
+                self._setup_controller(robot, spec.controller, np.random.default_rng(streams[n_sensors]))
         self.robot_by_name = {r.name: r for r in self.robots}
         #: the obstacles and robots that behaviours move (arena.behaviors), or None
         self.movers = Movers.of(self.world, self.robots, self.seed, self.dt, behavior_rngs)
@@ -137,28 +149,82 @@ class Simulation:
 
     # construction helpers -------------------------------------------------------------------
     def _physics_substeps(self) -> int:
-        """Physics sub-steps per step, so no robot moves more than half its inscribed radius
-        per ``space.step``: pymunk has no continuous collision detection, and a robot that
-        moves further than its radius in one step is pushed through a thin wall."""
-        n = 1
+        """Physics sub-steps per step, so nothing moves more than half its inscribed radius
+        per ``space.step``: pymunk has no continuous collision detection, and a body that
+        moves further than its radius in one step is pushed through a thin wall.
+
+        A robot's reach per sub-step is bounded by its top speed, the tip speed of its
+        fastest turn (turn rate x bounding radius), and what its drive force can add within
+        the sub-step (``max_accel`` and ``max_angular_accel``: a stiff drive pushes into a
+        wall harder than its speed says); a movable object moves at most as fast as the
+        fastest robot, and must not pass a wall within its own radius either. More than
+        :data:`MAX_SUBSTEPS` needed is a :class:`~arena.errors.ConfigError` naming the robot
+        (a step that cannot be made safe is refused, never run for hours).
+        """
+        n = 1.0
+        dt = self.dt
+        fastest = 0.0
         for robot in self.robots:
             try:
                 speed = robot.drive.max_speed()
+                turn = robot.drive.max_turn_rate()
             except NotImplementedError:
                 continue
-            inner = robot.inner_radius
-            if inner > 0.0:
-                n = max(n, math.ceil(speed * self.dt / (0.5 * inner) - 1e-9))
-        return n
+            reach = 0.5 * max(robot.inner_radius, MIN_REACH)
+            tip = speed + turn * robot.radius
+            fastest = max(fastest, tip)
+            model = robot.model
+            need = max(tip * dt / reach,
+                       # a drive force reaches max_accel x h^2 in a sub-step of h
+                       dt * math.sqrt(model.max_accel / reach),
+                       dt * math.sqrt(model.max_angular_accel * robot.radius / reach))
+            if need > MAX_SUBSTEPS:
+                raise robot.spec.source.child("model").error(
+                    f"robot {robot.name!r} can move {tip * dt:.3g} m per step of {dt:g} s (top speed "
+                    f"{speed:.3g} m/s, turning tip {turn * robot.radius:.3g} m/s, max_accel {model.max_accel:g}), "
+                    f"too far for its inscribed radius {robot.inner_radius:.3g} m even in {MAX_SUBSTEPS} "
+                    "physics sub-steps: lower dt, the wheel speed or radius, or max_accel")
+            n = max(n, need)
+        for movable in self.world.movables:
+            inner = movable.shape.centred()[1].inscribed_radius
+            reach = 0.5 * max(inner, MIN_REACH)
+            need = fastest * dt / reach
+            if need > MAX_SUBSTEPS:
+                raise movable.spec.source.error(
+                    f"movable {movable.name!r} (inscribed radius {inner:.3g} m) "
+                    f"can be pushed {fastest * dt:.3g} m per step of {dt:g} s, too far even in {MAX_SUBSTEPS} "
+                    "physics sub-steps: lower dt or the robots' top speed, or make it larger")
+            n = max(n, need)
+        return max(1, math.ceil(n - 1e-9))
 
     def _setup_controller(self, robot: Robot, ref: ControllerRef | None, rng: np.random.Generator) -> None:
         if ref is None:
             return
         try:
-            controller = load_controller(ref.ref, dict(ref.params), base_dir=self.scenario.base_dir)
-            self.attach_controller(robot, controller, rate=ref.rate, rng=rng)
+            if isinstance(ref.ref, str):
+                with time_limit(self.wall_limit):      # importing runs the module's code
+                    target = import_controller(ref.ref, self.scenario.base_dir)
+            else:                                      # a class, a function or an object given in a dict
+                target = ref.ref
         except ControllerError as exc:
             raise ref.source.error(str(exc)) from None
+        read = ref.params_read if ref.params_read is not None else dict(ref.params)
+        if not isinstance(target, Controller):         # an object is built already: no params to check
+            params = check_params(target, read, ref.params_ctx())
+        else:
+            params = dict(read)
+        call = "__init__"
+        try:   # the controller's own code: what it raises ends this robot, the others go on
+            with time_limit(self.wall_limit):
+                controller = load_controller(target, params, name=ref.ref if isinstance(ref.ref, str) else None)
+                call = "reset"
+                self.attach_controller(robot, controller, rate=ref.rate, rng=rng)
+        except ControllerError as exc:   # it refused its parameters or its robot: the file is wrong
+            raise ref.source.error(str(exc)) from None
+        except KeyboardInterrupt:
+            raise
+        except BaseException as exc:  # noqa: BLE001 - user code may raise anything, SystemExit too
+            self._controller_fault(robot, exc, call)
 
     def attach_controller(self, robot: Robot | str, controller: Any, rate: float | None = None,
                           rng: np.random.Generator | None = None, params: dict[str, Any] | None = None) -> Controller:
@@ -319,6 +385,9 @@ class Simulation:
             # path, sensors, goal check, recording and zones (Robot.pose returns the copy),
             # and hand the sensors one frame of this step.
             poses = [robot.read_pose() for robot in robots]
+            for i, (x, y, th) in enumerate(poses):
+                if not math.isfinite(x + y + th):     # NaN or infinite anywhere: the physics diverged
+                    poses[i] = self._diverged(robots[i], (x, y, th))
             frame = self.frame
             frame.update(self.t, steps, poses)
             for robot, pose in zip(robots, poses):
@@ -353,8 +422,14 @@ class Simulation:
         if max_time is not None:
             self.max_time = max_time
         start = time.perf_counter()
-        while self.running:
-            self.step()
+        self._deadline = None if self.wall_limit is None else start + self.wall_limit
+        try:
+            while self.running:
+                self.step()
+                if self._deadline is not None and time.perf_counter() > self._deadline:
+                    self._out_of_wall_time()
+        finally:
+            self._deadline = None
         self.wall_time += time.perf_counter() - start
         self.warn_limits()
         return self.result()
@@ -367,6 +442,15 @@ class Simulation:
             if text is not None and robot.name not in self._warned:
                 self._warned.add(robot.name)
                 warnings.warn(LimitWarning(text), stacklevel=3)
+
+    def _out_of_wall_time(self) -> None:
+        """The run's wall-clock limit is reached: the robots still running end with ``timeout``."""
+        reason = f"wall-clock limit of {self.wall_limit:g} s reached"
+        self.emit("wall_limit", seconds=self.wall_limit)
+        for robot in self.robots:
+            if robot.status == "running":
+                self.finish(robot, "timeout", reason)
+        self.finished = True
 
     def result(self) -> RunResult:
         robots = {}
@@ -406,12 +490,55 @@ class Simulation:
 
     def _run_controller(self, robot: Robot) -> None:
         try:
-            command = robot.controller.step(self.observation(robot))  # type: ignore[union-attr]
+            if self.wall_limit is None:
+                command = robot.controller.step(self.observation(robot))  # type: ignore[union-attr]
+            else:
+                with time_limit(self._call_limit(), self.wall_limit):
+                    command = robot.controller.step(self.observation(robot))  # type: ignore[union-attr]
             self._command(robot, command)
-        except Exception as exc:  # a user's controller may raise anything: the run goes on
-            robot.error = "".join(traceback.format_exception(exc)).strip()
-            self.emit("controller_error", robot=robot.name, message=f"{exc.__class__.__name__}: {exc}")
-            self.finish(robot, "error")
+        except KeyboardInterrupt:
+            raise
+        except BaseException as exc:  # noqa: BLE001 - a user's controller may raise anything: the run goes on
+            self._controller_fault(robot, exc, "step")
+
+    def _call_limit(self) -> float | None:
+        """The wall-clock time a controller call may take now: the limit, or what is left of the run's."""
+        if self.wall_limit is None:
+            return None
+        if self._deadline is None:
+            return self.wall_limit
+        return max(1e-3, min(self.wall_limit, self._deadline - time.perf_counter()))
+
+    def _controller_fault(self, robot: Robot, exc: BaseException, call: str) -> None:
+        """End ``robot`` with status ``error``: its controller's ``call`` raised ``exc``."""
+        summary, text = fault_text(exc)
+        robot.error = text
+        robot.controller = None if call == "__init__" else robot.controller
+        self.emit("controller_error", robot=robot.name, message=summary, call=call)
+        if robot.status == "running":
+            self.finish(robot, "error", f"controller {call}() raised {summary}"[:300])
+
+    def _diverged(self, robot: Robot, pose: tuple[float, float, float]) -> tuple[float, float, float]:
+        """End a robot whose pose became non-finite with status ``error``: it is put back
+        where it last was, at rest, and taken out of the physics (so nothing it touched
+        catches its NaN); returns that pose."""
+        last = robot.last_finite_pose
+        robot.body.position = last[:2]
+        robot.body.angle = last[2]
+        robot.body.velocity = (0.0, 0.0)
+        robot.body.angular_velocity = 0.0
+        space = self.world.space
+        if robot.body.space is space:
+            space.remove(*robot.body.constraints, robot.shape, robot.body, robot.control_body)
+        shown = ", ".join(f"{v:g}" for v in pose)
+        robot.error = (f"the physics produced a non-finite pose ({shown}) at t = {self.t:g} s; the robot was "
+                       f"stopped at its last finite pose ({', '.join(f'{v:.6g}' for v in last)})")
+        self.emit("physics_error", robot=robot.name, message=robot.error)
+        if robot.status == "running":
+            self.finish(robot, "error", "non-finite pose")
+        else:
+            robot.halt()
+        return last
 
     def _command(self, robot: Robot, command: Any) -> None:
         if command is None:
@@ -438,11 +565,12 @@ class Simulation:
         done = None
         if robot.controller is not None and not (self.teleop and robot.name in self.teleop):
             try:
-                done = robot.controller.finish(self.observation(robot))
-            except Exception as exc:  # as in _run_controller: a user's controller may raise anything
-                robot.error = "".join(traceback.format_exception(exc)).strip()
-                self.emit("controller_error", robot=robot.name, message=f"{exc.__class__.__name__}: {exc}")
-                self.finish(robot, "error")
+                with time_limit(self._call_limit(), self.wall_limit):
+                    done = robot.controller.finish(self.observation(robot))
+            except KeyboardInterrupt:
+                raise
+            except BaseException as exc:  # noqa: BLE001 - as in _run_controller
+                self._controller_fault(robot, exc, "finish")
                 return
         if isinstance(done, Done):
             self._command(robot, done)
@@ -495,7 +623,8 @@ def _is_yaml_text(text: str) -> bool:
 
 
 def load(source: str | Path | dict[str, Any] | ScenarioSpec, seed: int | None = None,
-         overrides: dict[str, Any] | None = None) -> Simulation:
+         overrides: dict[str, Any] | None = None, wall_limit: float | None = None,
+         controllers: bool = True) -> Simulation:
     """A :class:`Simulation` of a scenario, ready to :meth:`~Simulation.step` or
     :meth:`~Simulation.run` (raises ConfigError on bad input, naming file, line and key).
 
@@ -504,7 +633,9 @@ def load(source: str | Path | dict[str, Any] | ScenarioSpec, seed: int | None = 
     ``key: value``), a dict in the form of the files, or a :class:`ScenarioSpec`. In a dict a
     robot's ``controller`` may be a Controller object or class, or a function ``step(obs)``.
     ``overrides`` set keys as ``--set`` does (``{"robots[0].pose": [1, 2, 0]}``); ``seed``
-    replaces the scenario's.
+    replaces the scenario's. ``wall_limit`` [s] bounds the wall-clock time of each controller
+    call and of the run (:mod:`arena.guard`); ``controllers=False`` imports and builds no
+    controller, so no user code runs (``arena validate --no-import``).
 
     >>> import arena
     >>> arena.load("demo", overrides={"max_time": 1}).run().sim_time
@@ -517,15 +648,15 @@ def load(source: str | Path | dict[str, Any] | ScenarioSpec, seed: int | None = 
     if isinstance(source, ScenarioSpec):
         if overrides:
             raise TypeError("overrides apply when a scenario is read: give load() the file, text or dict")
-        return Simulation(source, seed)
+        return Simulation(source, seed, wall_limit=wall_limit, controllers=controllers)
     if isinstance(source, dict):
-        return Simulation(scenario_from_dict(source, overrides), seed)
+        return Simulation(scenario_from_dict(source, overrides), seed, wall_limit=wall_limit, controllers=controllers)
     if isinstance(source, str) and _is_yaml_text(source):
-        return Simulation(load_scenario_text(source, overrides), seed)
+        return Simulation(load_scenario_text(source, overrides), seed, wall_limit=wall_limit, controllers=controllers)
     if not isinstance(source, (str, Path)):
         raise TypeError(f"load() takes a path, a shipped scenario's name, YAML text, a dict or a ScenarioSpec, "
                         f"not {type(source).__name__}")
-    return Simulation(load_scenario(source, overrides), seed)
+    return Simulation(load_scenario(source, overrides), seed, wall_limit=wall_limit, controllers=controllers)
 
 
 def load_text(text: str, seed: int | None = None, overrides: dict[str, Any] | None = None,

@@ -35,6 +35,7 @@ import numpy as np
 
 import arena
 from arena.drives import DRIVES
+from arena.config.schema import Number
 from arena.geometry import Pose, wrap_angle
 
 from ._boundary import BoundarySense, guard_direction
@@ -139,6 +140,9 @@ class NavController(arena.Controller):
     (:class:`controllers._boundary.BoundarySense`), updated before each :meth:`navigate`;
     every :meth:`toward` is guarded against pushing into what the robot touches.
     """
+
+    # bounds of the parameters every subclass takes (the others are read from the signatures)
+    param_specs = {"speed": Number(gt=0, le="100 m/s"), "max_time": Number(gt=0, le="1e9 s")}
 
     rate = 50
     needs_goal = True

@@ -30,6 +30,7 @@ from typing import Sequence
 import numpy as np
 
 import arena
+from arena.config.schema import Number
 from arena.errors import ControllerError
 from arena.geometry import wrap_angle
 
@@ -92,6 +93,8 @@ class Racer(arena.Controller):
     """
 
     rate = 20
+    param_specs = {"speed": Number(gt=0, le="100 m/s"), "margin": Number(ge=0, le="100 m"),
+                   "lookahead": Number(gt=0, le="100 m"), "resolution": Number(ge="5 mm", le="10 m")}
 
     def __init__(self, speed: float = 1.0, margin: float = 0.12, lookahead: float = 0.5,
                  resolution: float = 0.05) -> None:

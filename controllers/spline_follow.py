@@ -42,6 +42,7 @@ from typing import Any, Sequence
 import numpy as np
 
 import arena
+from arena.config.schema import ListOf, Nullable, Number, Vec
 from arena.geometry import Pose, wrap_angle
 from arena.kinematics import diff_ik
 
@@ -106,6 +107,9 @@ class SplineFollow(NavController):
     """
 
     rate = 50
+    # a spline through more points than this is a long computation at reset, not a path
+    param_specs = {"waypoints": Nullable(ListOf(Vec(2, Number(ge="-10 km", le="10 km")), min_len=1, max_len=1_000)),
+                   "spacing": Number(ge="1 mm", le="100 m")}
     needs_goal = False
 
     def __init__(self, *, waypoints: Sequence[Sequence[float]] | None = None, lookahead: float = 0.3,

@@ -30,6 +30,7 @@ import math
 from typing import Any
 
 import arena
+from arena.config.schema import Number
 from arena.geometry import Pose
 
 from ._boundary import contact_of
@@ -48,6 +49,7 @@ class Tremaux(NavController):
     """
 
     rate = 50
+    param_specs = {"cell": Number(ge="1 cm", le="100 m")}    # the grid of junctions it marks
 
     def __init__(self, *, cell: float = 0.6, speed: float = 0.25, max_time: float = 900.0,
                  bump_sensor: str | None = None, **params: Any) -> None:

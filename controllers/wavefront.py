@@ -47,6 +47,7 @@ import numpy as np
 
 import arena
 from arena.geometry import Pose
+from arena.config.schema import Nullable, Number
 from arena.grid import OccupancyGrid
 
 from ._grid import brushfire, descend, inflate, wave_fill
@@ -92,6 +93,9 @@ class Wavefront(NavController):
     """
 
     rate = 20
+    # a finer plan grid than 5 mm would not fit in memory for any but the smallest worlds
+    param_specs = {"resolution": Nullable(Number(ge="5 mm", le="10 m")), "margin": Number(ge=0, le="100 m"),
+                   "lookahead": Number(gt=0, le="100 m")}
 
     def __init__(self, *, resolution: float | None = None, margin: float = 0.12,
                  lookahead: float = 0.35, **params: Any) -> None:

@@ -186,7 +186,7 @@ def all_sensors_case() -> tuple["arena.Simulation", list[Probe]]:
                {"type": "circle", "center": [4.0, 4.0], "radius": 0.5},
                {"type": "rect", "center": [8.0, 4.0], "size": [0.4, 3.0], "heading_deg": 20},
                {"type": "polygon", "points": [[10, 6], [11.5, 6.5], [10.5, 7.5]]},
-               {"type": "rect", "center": [6.0, 2.0], "size": [0.4, 0.4], "movable": True, "mass": 0.5,
+               {"type": "rect", "center": [6.0, 2.6], "size": [0.4, 0.4], "movable": True, "mass": 0.5,
                 "tag": "box"},
                {"type": "circle", "center": [2.5, 6.0], "radius": 0.25, "movable": True, "mass": 0.5,
                 "tag": "box"}],
@@ -284,27 +284,30 @@ def _self_fingerprint(name: str) -> str:
 # some limit acted on): the cases whose robots were limited changed only by those keys, and
 # hashing the results without them gives the previous values (the engine did not move a bit).
 GOLDEN_SELF: dict[str, tuple[str, str]] = {
-    'all_sensors': ('e3b0c44298fc', '806c57a0913027d2'),
+    # all_sensors regenerated on purpose: its movable box moved from (6, 2) to (6, 2.6), off the
+    # ackermann robot that started inside it (a robot may no longer start on a movable
+    # obstacle); with the box where it was and that check off, the engine still gives 806c57a0913027d2
+    'all_sensors': ('e3b0c44298fc', '75fb1ed11275d4c8'),
     'bench_core_1': ('372c43304bd1', '6fa8c8b2b563bdff'),
     'bench_core_100': ('372c43304bd1', '0542fff1ab043e92'),
     'bench_gym': ('f5b11e9ea513', 'f73876e7e7cb36cb'),
 }
 GOLDEN_FILES: dict[str, tuple[str, str]] = {
-    'worlds/demo.yaml': ('83e7c74912e6', '3eb4323d16dc907f'),
-    'worlds/bitmap_room.yaml': ('1185c1a5f0f7', '112a910390bb8974'),
-    'worlds/drives/ackermann_figure8.yaml': ('ab943b4fa96d', 'a65f3c051689ba59'),
+    'worlds/demo.yaml': ('3743c72760ef', '3eb4323d16dc907f'),
+    'worlds/bitmap_room.yaml': ('efa03ca798d9', '112a910390bb8974'),
+    'worlds/drives/ackermann_figure8.yaml': ('126a88556e33', 'a65f3c051689ba59'),
     'worlds/drives/ackermann_three_point.yaml': ('c45086d18875', 'cc38aab9c519f980'),
     'worlds/drives/ddd_free_pivots.yaml': ('4038ddf662c8', 'f4344cc73414d682'),
     'worlds/drives/ddd_locked_pivots.yaml': ('1595fb1bbe9d', 'f2e930cff5587807'),
     'worlds/drives/fws_six_step.yaml': ('59352bc88fba', '2456e0023d5c945d'),
     'worlds/drives/fws_spin.yaml': ('de34f072d853', 'e3c9b637b4ac7650'),
     'worlds/drives/mecanum_square.yaml': ('2dfbe8ab37d6', '9bd7ba34ab590f65'),
-    'worlds/games/pucks.yaml': ('1cb317f6f8aa', 'cc8ea5e8c32676c0'),
-    'worlds/games/race.yaml': ('8a89df819b76', '40545dc116b20dba'),
-    'worlds/games/sumo.yaml': ('283feacd37a7', 'cf8993405558492e'),
-    'worlds/nav/maze.yaml': ('5e7ebfeaf4c5', '36b67fbad87e354d'),
-    'worlds/nav/comb_1.yaml': ('bd4fd2e5463d', 'b42b96f161c7b3ec'),
-    'worlds/nav/open_01.yaml': ('9c73b919c71a', 'ae5b8c6418b5ab9d'),
+    'worlds/games/pucks.yaml': ('953a1f8727ed', 'cc8ea5e8c32676c0'),
+    'worlds/games/race.yaml': ('77a8f1ea9db8', '40545dc116b20dba'),
+    'worlds/games/sumo.yaml': ('f2bf786f006a', 'cf8993405558492e'),
+    'worlds/nav/maze.yaml': ('4102a817424c', '36b67fbad87e354d'),
+    'worlds/nav/comb_1.yaml': ('171fe8144224', 'b42b96f161c7b3ec'),
+    'worlds/nav/open_01.yaml': ('8d9d56ddd137', 'ae5b8c6418b5ab9d'),
 }
 
 

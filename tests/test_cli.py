@@ -82,7 +82,7 @@ def test_run_exits_1_when_a_controller_raised(raising, capsys):
     assert main(["run", str(raising)]) == 1
     captured = capsys.readouterr()
     assert "error" in captured.out and "timeout" in captured.out     # the other robot went on
-    assert "controller of bad raised" in captured.err and "RuntimeError: boom at 0.00" in captured.err
+    assert "controller of bad raised in step(): RuntimeError: boom at 0.00" in captured.err
 
 
 @pytest.mark.parametrize("args, message", [

@@ -158,7 +158,7 @@ def test_wrong_types(write_yaml, head, key, expected):
 
 def test_wrong_types_nested(write_yaml):
     err = load_error(write_yaml, scenario(ROBOT.replace("[1, 1, 0]", "[1, one, 0]")))
-    assert err.key == "robots[0].pose[1]" and "expected a number, found 'one'" in str(err)
+    assert err.key == "robots[0].pose[1]" and "expected a number >= -10 km and <= 10 km, found 'one'" in str(err)
     err = load_error(write_yaml, scenario(ROBOT.replace("[1, 1, 0]", "here")))
     assert err.key == "robots[0].pose" and "[x, y, heading_deg]" in str(err)
     err = load_error(write_yaml, scenario(ROBOT, world="world: {size: [4, 3], border: yes please}"))
@@ -177,9 +177,9 @@ def test_missing_required_keys(write_yaml):
 @pytest.mark.parametrize("head, key, expected", [
     ("dt: .nan", "dt", "finite"),
     ("max_time: .inf", "max_time", "finite"),
-    ("dt: -0.01", "dt", "out of range: expected a number > 0"),
+    ("dt: -0.01", "dt", "out of range: expected a number >= 0.1 ms and <= 0.1 s, found -0.01 s"),
     ("dt: 0.5", "dt", "<= 0.1"),
-    ("goal_tolerance: 0", "goal_tolerance", "> 0"),
+    ("goal_tolerance: 0", "goal_tolerance", ">= 0.1 mm and <= 1 km, found 0 m"),
     ("seed: -1", "seed", ">= 0"),
 ], ids=["nan", "inf", "negative", "too-big", "zero", "negative-seed"])
 def test_non_finite_and_out_of_range_numbers(write_yaml, head, key, expected):
@@ -189,7 +189,7 @@ def test_non_finite_and_out_of_range_numbers(write_yaml, head, key, expected):
 
 def test_out_of_range_nested(write_yaml):
     err = load_error(write_yaml, scenario(ROBOT.replace("radius: 0.15", "radius: -0.15")))
-    assert err.key == "robots[0].model.shape.radius" and "> 0" in str(err)
+    assert err.key == "robots[0].model.shape.radius" and ">= 1 mm and <= 100 m, found -0.15 m" in str(err)
     err = load_error(write_yaml, scenario(ROBOT, world="world: {size: [0, 3]}"))
     assert err.key == "world.size[0]"
 
@@ -235,11 +235,11 @@ def test_bad_map_parameters(write_yaml, write_png):
 def test_robot_inside_an_obstacle_or_outside_the_world(write_yaml):
     world = "world: {size: [4, 3], obstacles: [{type: circle, center: [1.2, 1], radius: 0.3}]}"
     err = load_error(write_yaml, scenario(ROBOT, world=world))
-    assert err.key == "robots[0].pose" and err.line == 5 and "overlaps an obstacle" in str(err)
+    assert err.key == "robots[0].pose" and err.line == 5 and "at (1, 1) overlaps obstacle 'obstacle0'" in str(err)
     err = load_error(write_yaml, scenario(ROBOT.replace("[1, 1, 0]", "[5, 1, 0]")))
     assert err.key == "robots[0].pose" and "outside the world" in str(err)
     err = load_error(write_yaml, scenario(ROBOT.replace("[1, 1, 0]", "[0.1, 1, 0]")))
-    assert "overlaps an obstacle or the border" in str(err)
+    assert "at (0.1, 1) overlaps the border" in str(err)
     two = ROBOT + ROBOT.replace("r1", "r2").replace("[1, 1, 0]", "[1.2, 1, 0]")
     err = load_error(write_yaml, scenario(two))
     assert err.key == "robots[1].pose" and "overlaps robot 'r1'" in str(err)
@@ -251,7 +251,15 @@ def test_robot_inside_a_bitmap_wall(write_yaml, write_png):
     write_png("m.png", pixels)
     err = load_error(write_yaml, scenario(ROBOT.replace("[1, 1, 0]", "[1.3, 1.5, 0]"),
                                           world="world: {size: [4, 3], map: {image: m.png, resolution: 0.5}}"))
-    assert err.key == "robots[0].pose" and "overlaps an obstacle" in str(err)
+    assert err.key == "robots[0].pose" and "overlaps an occupied cell of the map" in str(err)
+
+
+def test_robot_on_a_movable_obstacle(write_yaml):
+    world = ("world: {size: [4, 3], obstacles: [{type: circle, center: [3, 2], radius: 0.2},\n"
+             "  {name: crate, type: rect, center: [1.1, 1], size: [0.4, 0.4], movable: true}]}")
+    err = load_error(write_yaml, scenario(ROBOT, world=world))
+    assert err.key == "robots[0].pose" and err.line is not None
+    assert "at (1, 1) overlaps movable obstacle 'crate'" in str(err)
 
 
 def test_duplicate_robot_names(write_yaml):
@@ -329,7 +337,9 @@ def test_controller_that_cannot_be_imported(write_yaml, ref, expected):
 def test_controller_with_bad_params(write_yaml):
     err = load_error(write_yaml, scenario(ROBOT + "    controller: {class: 'controllers.basic_motion:Constant', "
                                                   "params: {speed: 1}}\n"))
-    assert err.key == "robots[0].controller" and "bad params" in str(err) and "speed" in str(err)
+    # the params are checked against Constant's signature: the key path names the parameter
+    assert err.key == "robots[0].controller.params.speed" and err.line is not None
+    assert "unknown parameter 'speed' of Constant" in str(err) and "it takes: v, omega, vy" in str(err)
     err = load_error(write_yaml, scenario(ROBOT + "    controller: 42\n"))
     assert err.key == "robots[0].controller" and "'module:Class'" in str(err)
 

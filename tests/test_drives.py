@@ -109,7 +109,7 @@ def test_missing_geometry_names_the_key(kind, key):
 
 @pytest.mark.parametrize("kind", ["mecanum", "ackermann", "ddd", "fws"])
 def test_negative_radius_names_the_key(kind):
-    with pytest.raises(ConfigError, match=r"drive\.wheel_radius: out of range: expected a number > 0, found -0\.05"):
+    with pytest.raises(ConfigError, match=r"drive\.wheel_radius: out of range: expected a number >= 1 mm and <= 10 m, found -0\.05 m"):
         arena.load_text(bad_model(dict(MODELS[kind], wheel_radius=-0.05)))
 
 

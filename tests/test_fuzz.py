@@ -1,9 +1,8 @@
 """The fuzz suite, briefly (``make fuzz`` runs it long): mutated shipped scenarios end in a
 ConfigError that names the file and line, or in a run with finite poses.
 
-Only the mutation kinds that pass today run here (:data:`PASSING`); ``make fuzz`` runs every
-kind and lists what still fails, by where it is raised. A kind joins :data:`PASSING` when
-its failures are fixed.
+Every mutation kind runs here (:data:`PASSING` is all of :data:`KINDS`): the holes ``make
+fuzz`` found are closed (docs/reliability.md); a kind that finds a failure again fails CI.
 """
 
 from __future__ import annotations
@@ -22,13 +21,9 @@ from fuzz.mutate import GOOD, KINDS, NUMBERS, SOURCES, make_case, run_case
 
 HERE = Path(__file__).resolve().parent
 
-#: The kinds with no failure over 10,000 cases of ``make fuzz`` (seed 1) and 3,000 more of
-#: candidate kinds alone (seed 2). Not yet among them: ``delete_key`` (an item deleted from
-#: a controller's params can raise inside the controller, which does not check them),
-#: ``number_zero`` and ``number_minus_one`` (a map's cross-key checks give no line).
-PASSING = ("misspell_key", "number_nan", "number_inf", "number_neg_inf", "float_as_string", "include_cycle",
-           "include_dir", "include_special", "yaml_tag", "billion_laughs", "non_utf8")
-#: The kinds that still find failures (mostly bounds on single keys and physics sub-step caps).
+#: The kinds CI runs: every one (``make fuzz`` over 10,000 cases finds no failure of its own).
+PASSING = KINDS
+#: Kinds left out of CI (none).
 FAILING = tuple(k for k in KINDS if k not in PASSING)
 
 SEED = 20261215

@@ -169,7 +169,8 @@ def test_waypoints_appends_the_goal_and_checks_its_params():
     assert r.status == "reached_goal"
     with pytest.raises(arena.ConfigError, match=r"robots\[0\]\.controller.*no points and no goal"):
         run(model("differential"), [1, 1, 0], "waypoints:Waypoints")
-    with pytest.raises(arena.ConfigError, match="points must be a list of"):
+    # the signature says a list of points: the schema refuses [1, 2] with the key path of the item
+    with pytest.raises(arena.ConfigError, match=r"controller\.params\.points\[0\]: expected a list of 1 to 16 items"):
         run(model("differential"), [1, 1, 0], "waypoints:Waypoints", {"points": [1, 2]})
     with pytest.raises(arena.ConfigError, match="tolerance must be > 0"):
         run(model("differential"), [1, 1, 0], "waypoints:Waypoints", {"points": [[2, 2]], "tolerance": 0})

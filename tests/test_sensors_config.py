@@ -37,7 +37,7 @@ def load_with(sensors, write_yaml):
     ({"type": "gps", "probability": -0.1}, "sensors[0].probability", ">= 0"),
     ({"type": "ir", "output": "volts"}, "sensors[0].output", "did you mean 'voltage'"),
     ({"type": "lidr"}, "sensors[0].type", "unknown sensor type 'lidr' (did you mean 'lidar'?)"),
-    ({"type": "lidar", "rate": 0}, "sensors[0].rate", "> 0"),
+    ({"type": "lidar", "rate": 0}, "sensors[0].rate", ">= 0.001 Hz and <= 10 kHz, found 0 Hz"),
 ])
 def test_bad_sensor_config(sensor, key, message, write_yaml):
     with pytest.raises(ConfigError) as info:

@@ -104,8 +104,13 @@ def test_robot_at_top_speed_never_passes_a_one_pixel_wall(diff_model, write_png,
     model["max_accel"] = 2000.0          # reach top speed before the wall
     sim = load(one_robot(model, world, pose=(1.0, 1.0, 0.0), max_time=1.0 + 6.0 / top_speed))
     drive_with(sim, lambda obs: Wheels(1e6, 1e6))            # clipped to the top speed
-    # physics sub-steps keep each space.step under half the robot's radius (0.075 m)
-    assert sim.substeps == max(1, math.ceil(top_speed * sim.dt / 0.075 - 1e-9))
+    # physics sub-steps keep each space.step under half the robot's radius (0.075 m): what its
+    # top speed, its turning tip and its drive force (max_accel x h^2) cover in one
+    robot = sim.robot("r1")
+    tip = top_speed + robot.drive.max_turn_rate() * robot.radius
+    need = max(tip * sim.dt / 0.075, sim.dt * math.sqrt(2000.0 / 0.075),
+               sim.dt * math.sqrt(robot.model.max_angular_accel * robot.radius / 0.075))
+    assert sim.substeps == max(1, math.ceil(need - 1e-9)) >= math.ceil(top_speed * sim.dt / 0.075 - 1e-9)
     front = []
     speed = []
     sim.on_step(lambda s: (front.append(s.robot("r1").body.position.x + 0.15),
@@ -264,7 +269,8 @@ def test_a_raising_controller_ends_its_robot_only(diff_model):
     assert good.status == "timeout" and good.path_length == pytest.approx(0.4 * 3.0, abs=0.02)
     err = [e for e in result.events if e["type"] == "controller_error"]
     assert err == [{"t": 0.5, "type": "controller_error", "robot": "bad",
-                    "message": "ZeroDivisionError: division by zero"}]
+                    "message": "ZeroDivisionError: division by zero", "call": "step"}]
+    assert bad.reason == "controller step() raised ZeroDivisionError: division by zero"
 
 
 def test_a_bad_command_is_a_controller_error(diff_model):

@@ -120,7 +120,7 @@ def _scenario(robots: str, world: str = "{size: [4, 3]}", game: str = "") -> str
 
 @pytest.mark.parametrize("text, key, message", [
     (_scenario(f"  - {{pose: [5, 1, 0], model: {BOT}}}\n"), "robots[0].pose", "outside the world"),
-    (_scenario(f"  - {{pose: [0.1, 1, 0], model: {BOT}}}\n"), "robots[0].pose", "overlaps an obstacle or the border"),
+    (_scenario(f"  - {{pose: [0.1, 1, 0], model: {BOT}}}\n"), "robots[0].pose", "overlaps the border"),
     (_scenario(f"  - {{pose: [1, 1, 0], model: {BOT}}}\n  - {{pose: [1.3, 1, 0], model: {BOT}}}\n"),
      "robots[1].pose", "overlaps robot 'r1'"),
     (_scenario(f"  - {{pose: [1, 1, 0], model: {BOT}}}\n",

@@ -209,7 +209,7 @@ def test_without_a_border_a_robot_may_start_on_the_edge_of_the_world():
     assert [tuple(r.pose[:2]) for r in sim.robots] == [(0.0, 0.0), (4.0, 3.0)]
     with pytest.raises(ConfigError, match="outside the world"):
         scenario({"size": [4, 3], "border": False}, [(-1e-9, 0.0, 0.0)])
-    with pytest.raises(ConfigError, match="overlaps an obstacle or the border"):
+    with pytest.raises(ConfigError, match=r"at \(0, 0\) overlaps the border"):
         scenario({"size": [4, 3]}, [(0.0, 0.0, 0.0)])
 
 

@@ -129,17 +129,18 @@ def _name_params(regex: str | None, stem: str, ctx: Ctx) -> dict:
     return out
 
 
-def load_experiment(path: str | Path) -> Experiment:
+def load_experiment(path: str | Path, run_checks: bool = True) -> Experiment:
     """Read and validate an experiment file: raises ConfigError (file, key path, line).
 
     Every scenario is loaded and validated, and every controller imported and constructed
-    with its params (and each swept value), so a bad experiment fails before any run.
+    with its params (and each swept value), so a bad experiment fails before any run;
+    ``run_checks=False`` skips what runs user code (importing and building the controllers).
     """
     path = resolve(path, "experiments")
     doc = load_file(path)
     if not isinstance(doc, dict):
         raise ConfigError("an experiment file must hold a mapping", file=str(path))
-    return _build(doc, str(path), default_name=path.stem)
+    return _build(doc, str(path), default_name=path.stem, run_checks=run_checks)
 
 
 def experiment_from_parts(scenarios: Sequence[str], controllers: Sequence[str], seeds: Any = None,
@@ -180,7 +181,7 @@ def _short_name(ref: str) -> str:
     return ref.rpartition(":")[2] if ":" in ref else ref
 
 
-def _build(doc: dict, where: str, default_name: str) -> Experiment:
+def _build(doc: dict, where: str, default_name: str, run_checks: bool = True) -> Experiment:
     ctx = Ctx(file=where)     # a path, or "<arena compare>" (relative paths: the cwd)
     file = None if where.startswith("<") else where
     cfg = experiment_schema().check(doc, ctx)
@@ -250,7 +251,7 @@ def _build(doc: dict, where: str, default_name: str) -> Experiment:
             else:
                 checks.local(lambda key=key, value=value, vctx=vctx: _check_sweep_value(entries, key, value, vctx,
                                                                                         _fixed(cfg)))
-    failures = checks.run(time_limit=min(cfg["time_limit"], CHECK_TIME_LIMIT))
+    failures = checks.run(time_limit=min(cfg["time_limit"], CHECK_TIME_LIMIT)) if run_checks else []
     return Experiment(
         name=cfg["name"] or default_name, file=file, base_dir=base, scenarios=entries,
         controllers=controllers, seeds=cfg["seeds"], sweep=sweep, metrics=cfg["metrics"],

@@ -126,7 +126,13 @@ def run_check(task: dict) -> dict:
         if task["check"] == "controller":
             load_controller(task["ref"], task["params"], base_dir=Path(task["base_dir"]))
         else:
-            Simulation(load_scenario(task["scenario_path"], task["overrides"]))
+            sim = Simulation(load_scenario(task["scenario_path"], task["overrides"]))
+            # a controller whose __init__ or reset raised ends its robot (the run would go on
+            # without it): as a pre-run check, that fails the cell
+            faulty = [r for r in sim.robots if r.status == "error"]
+            if faulty:
+                return {"row": {"status": "error", "kind": "raised", "error": faulty[0].error or faulty[0].reason,
+                                "wall_time": time.perf_counter() - start}, "result": None, "trajectories": None}
     except BaseException as exc:  # noqa: BLE001 - user code may raise anything
         if isinstance(exc, KeyboardInterrupt):
             raise

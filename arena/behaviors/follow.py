@@ -20,7 +20,7 @@ __all__ = ["Follow"]
 SCHEMA = Mapping({
     **behavior_fields(None, speed=0.8),
     "target": Field(Str(), doc="name of the robot or moving obstacle to follow"),
-    "distance": Field(Number(gt=0), 1.0, "[m] centre-to-centre distance it keeps"),
+    "distance": Field(Number(gt=0, le="1 km"), 1.0, "[m] centre-to-centre distance it keeps"),
 }, name="follow behavior")
 
 

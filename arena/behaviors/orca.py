@@ -41,14 +41,14 @@ __all__ = ["ORCA", "RVO", "orca_step", "neighbors", "agent_lines", "obstacle_lin
 SCHEMA = Mapping({
     **behavior_fields(20.0, speed=1.5),
     "goal": Field(Vec(2), None, "[x, y] m: where it heads (none: it stays, avoiding others)"),
-    "pref_speed": Field(Number(gt=0), 1.0, "[m/s] preferred speed (at most speed)"),
-    "radius": Field(Number(gt=0), None, "[m] radius it keeps clear; default its bounding radius"),
-    "neighbor_dist": Field(Number(gt=0), 4.0, "[m] neighbours nearer than this are avoided"),
+    "pref_speed": Field(Number(gt=0, le="100 m/s"), 1.0, "[m/s] preferred speed (at most speed)"),
+    "radius": Field(Number(ge="1 mm", le="100 m"), None, "[m] radius it keeps clear; default its bounding radius"),
+    "neighbor_dist": Field(Number(gt=0, le="1 km"), 4.0, "[m] neighbours nearer than this are avoided"),
     "max_neighbors": Field(Number(integer=True, ge=1, le=64), 10, "at most this many, the nearest"),
-    "time_horizon": Field(Number(gt=0), 2.0, "[s] collisions with others this far ahead are avoided"),
-    "time_horizon_obst": Field(Number(gt=0), 1.0, "[s] the same for static walls"),
-    "tolerance": Field(Number(gt=0), 0.05, "[m] at its goal when this near"),
-    "perturb": Field(Number(ge=0), 0.1, "[m/s] a random nudge of the preferred velocity (breaks symmetric deadlocks)"),
+    "time_horizon": Field(Number(ge="1 ms", le="1 h"), 2.0, "[s] collisions with others this far ahead are avoided"),
+    "time_horizon_obst": Field(Number(ge="1 ms", le="1 h"), 1.0, "[s] the same for static walls"),
+    "tolerance": Field(Number(ge="0.1 mm", le="1 km"), 0.05, "[m] at its goal when this near"),
+    "perturb": Field(Number(ge=0, le="100 m/s"), 0.1, "[m/s] a random nudge of the preferred velocity (breaks symmetric deadlocks)"),
 }, name="orca behavior")
 
 

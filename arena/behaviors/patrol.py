@@ -18,8 +18,8 @@ __all__ = ["Patrol"]
 
 SCHEMA = Mapping({
     **behavior_fields(None, points=True),
-    "points": Field(ListOf(Vec(2), min_len=2), doc="[[x, y], ...] m: the guard points"),
-    "wait": Field(Number(ge=0), 1.0, "[s] pause at each point"),
+    "points": Field(ListOf(Vec(2), min_len=2, max_len=10_000), doc="[[x, y], ...] m: the guard points"),
+    "wait": Field(Number(ge=0, le="1e9 s"), 1.0, "[s] pause at each point"),
     "order": Field(Str(("sequence", "random")), "sequence", "the next point: the next in the list, or drawn"),
 }, name="patrol behavior")
 

@@ -27,7 +27,7 @@ __all__ = ["Waypoints"]
 
 SCHEMA = Mapping({
     **behavior_fields(None, points=True),
-    "points": Field(ListOf(Vec(2), min_len=1), doc="[[x, y], ...] m: where the centre goes, in order"),
+    "points": Field(ListOf(Vec(2), min_len=1, max_len=10_000), doc="[[x, y], ...] m: where the centre goes, in order"),
     "mode": Field(Str(("loop", "pingpong", "once")), "loop", "after the last point: loop, pingpong or once"),
 }, name="waypoints behavior")
 

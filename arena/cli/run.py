@@ -102,9 +102,13 @@ class Run(Command):
                             "robot's max and mean deviation from it printed and stored in the result; "
                             "ROBOT=CSV for another robot")
         add_picture_arguments(p)
+        p.add_argument("--wall-limit", type=_seconds, default=None, metavar="SECONDS",
+                       help="wall-clock limit of each controller call and of the whole run: a controller "
+                            "call over it ends its robot with status error; the run over it ends the robots "
+                            "still running with status timeout")
 
     def run(self, args: argparse.Namespace) -> int:
-        sim = load(args.scenario, seed=args.seed, overrides=scenario_overrides(args))
+        sim = load(args.scenario, seed=args.seed, overrides=scenario_overrides(args), wall_limit=args.wall_limit)
         reference, ref_robot = _reference(args, sim)
         follow = followed_robot(sim, args)
         recorder = video_recorder(sim, args, follow=follow) if args.video else None
@@ -134,7 +138,12 @@ class Run(Command):
             print(f"picture: {args.plot}")
         errors = [name for name, r in result.robots.items() if r.status == "error"]
         for name in errors:
-            print(f"\ncontroller of {name} raised:\n{result.robots[name].error}", file=sys.stderr)
+            robot = result.robots[name]
+            if robot.reason.startswith("controller "):     # "controller step() raised ValueError: ..."
+                header = f"controller of {name} raised in {robot.reason[11:].replace(' raised ', ': ', 1)}"
+            else:                                           # the physics diverged
+                header = f"{name}: {robot.reason or 'error'}"
+            print(f"\n{header}\n{robot.error}", file=sys.stderr)
         return 1 if errors else 0
 
 
@@ -150,14 +159,28 @@ def _reference(args: argparse.Namespace, sim: Simulation):
     return load_reference(file), robot
 
 
+def _seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
+    if not (value > 0 and value < float("inf")):
+        raise argparse.ArgumentTypeError(f"expected a number of seconds > 0, got {text!r}")
+    return value
+
+
 @COMMANDS.register("validate")
 class Validate(Command):
     help = "check scenario, robot or experiment files without running them"
     description = ("Load and check each file (a scenario, a robot model or an experiment, or a shipped "
-                   "scenario by name) as a run would, without running it; print ok or the first error.")
+                   "scenario by name) as a run would, without running it; print ok or the first error. A "
+                   "scenario's controllers are imported and built (their module's code, __init__ and reset "
+                   "run); --no-import checks everything else without running any user code.")
 
     def arguments(self, p: argparse.ArgumentParser) -> None:
         p.add_argument("files", nargs="+", metavar="FILE", help="scenario, robot model or experiment files")
+        p.add_argument("--no-import", action="store_true",
+                       help="do not import or build the controllers (safe for a scenario you do not trust)")
 
     def run(self, args: argparse.Namespace) -> int:
         bad = 0
@@ -165,15 +188,15 @@ class Validate(Command):
             try:
                 doc = load_file(path)
                 if isinstance(doc, dict) and "scenarios" in doc and "controllers" in doc:
-                    failures = load_experiment(path).check_failures
+                    failures = load_experiment(path, run_checks=not args.no_import).check_failures
                     if failures:    # a controller that raises, hangs or crashes when its robot is built
                         f = failures[0]
                         raise ConfigError(f["error"], file=f["file"], key=f["key"], line=f["line"])
                 elif isinstance(doc, dict) and "drive" in doc and "world" not in doc:
                     robot_model_schema().check(doc, Ctx(file=str(path)))
                 else:
-                    load(path)
-                print(f"ok     {path}")
+                    load(path, controllers=not args.no_import)
+                print(f"ok     {path}" + ("  (controllers not imported)" if args.no_import else ""))
             except ConfigError as exc:
                 bad += 1
                 print(f"error  {exc}")

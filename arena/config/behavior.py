@@ -28,13 +28,13 @@ def behavior_fields(default_rate: float | None, speed: float | None = 0.5, point
     """Keys every behaviour accepts: ``rate`` [Hz] (how often it decides; default every step
     when None); for behaviours that move at a speed, ``speed`` [m/s]; for those that go to
     points, ``tolerance`` [m] (how near a robot must come; an obstacle lands on them)."""
-    fields = {"rate": Field(Number(gt=0), default_rate,
+    fields = {"rate": Field(Number(ge=1e-3, le="10 kHz"), default_rate,
                             "[Hz] how often it decides; default " + (
                                 "every step" if default_rate is None else f"{default_rate:g} Hz"))}
     if speed is not None:
-        fields["speed"] = Field(Number(gt=0), speed, "[m/s] top speed")
+        fields["speed"] = Field(Number(gt=0, le="100 m/s"), speed, "[m/s] top speed")
     if points:
-        fields["tolerance"] = Field(Number(gt=0), 0.05, "[m] a robot this near a point is on it")
+        fields["tolerance"] = Field(Number(ge="0.1 mm", le="1 km"), 0.05, "[m] a robot this near a point is on it")
     return fields
 
 

@@ -14,7 +14,7 @@ what the scenario has, every end condition can be met; :func:`check_sections`). 
 ... ''')
 Traceback (most recent call last):
 ...
-arena.errors.ConfigError: <string>:4: robots[0].pose: robot 'r1' (radius 0.2) overlaps an obstacle or the border, found a list of 2 items
+arena.errors.ConfigError: <string>:4: robots[0].pose: robot 'r1' (radius 0.2) at (1.2, 1) overlaps obstacle 'obstacle0' (circle, line 2), found a list of 2 items
 """
 
 from __future__ import annotations
@@ -44,7 +44,13 @@ def check_placement(world: WorldSpec, robots: Sequence[RobotSpec]) -> None:
         if not (x0 <= x <= x1 and y0 <= y <= y1):
             raise where.error(f"robot {robot.name!r} is outside the world ({_extent(world)})", [x, y])
         if not world.is_free(x, y, radius):
-            raise where.error(f"robot {robot.name!r} (radius {radius:g}) overlaps an obstacle or the border", [x, y])
+            raise where.error(f"robot {robot.name!r} (radius {radius:g}) at ({x:g}, {y:g}) overlaps "
+                              f"{_what_overlaps(world, x, y, radius)}", [x, y])
+        disk = shapely.Point(x, y).buffer(radius, quad_segs=16)
+        for obstacle in world.movable_obstacles:     # the free space has only static ones
+            if disk.intersects(obstacle.shape.geometry()):
+                raise where.error(f"robot {robot.name!r} (radius {radius:g}) at ({x:g}, {y:g}) overlaps "
+                                  f"movable obstacle {obstacle.name!r}", [x, y])
         for name, ox, oy, r in placed:
             if math.hypot(ox - x, oy - y) < r + radius:
                 raise where.error(f"robot {robot.name!r} overlaps robot {name!r}", [x, y])
@@ -63,6 +69,19 @@ def _extent(world: WorldSpec) -> str:
     if (x0, y0) != (0.0, 0.0):
         text += f" from ({x0:g}, {y0:g}) to ({x0 + w:g}, {y0 + h:g})"
     return text
+
+
+def _what_overlaps(world: WorldSpec, x: float, y: float, radius: float) -> str:
+    """What a disk that is not free touches, in words (asked only to word an error)."""
+    disk = shapely.Point(x, y).buffer(radius, quad_segs=16)
+    for obstacle in world.static_obstacles:
+        if disk.intersects(world.static_geometry(obstacle)):
+            where = obstacle.source
+            line = f", line {where.line}" if where.line is not None else ""
+            return f"obstacle {obstacle.name!r} ({obstacle.shape.type_name}{line})"
+    if world.map is not None and disk.intersects(world.obstacle_geometry):
+        return "an occupied cell of the map"
+    return "the border"
 
 
 def check_sections(sections: Mapping[str, Any], scenario: Any) -> None:

@@ -86,15 +86,15 @@ class _Weights(Mapping):
 
 
 _FIELDS = {
-    "count": Field(Number(integer=True, ge=0, le=100_000), doc="obstacles to place"),
+    "count": Field(Number(integer=True, ge=0, le=10_000), doc="obstacles to place (as many as a world may have)"),
     "shapes": Field(_Weights(), {"rect": 1.0, "circle": 1.0}, "relative weights of rect, circle, polygon, line"),
-    "size": Field(Vec(2, Number(gt=0)), (0.3, 1.0), "[min, max] m: each obstacle's extent"),
+    "size": Field(Vec(2, Number(ge="1 mm", le="1 km")), (0.3, 1.0), "[min, max] m: each obstacle's extent"),
     "region": Field(Vec(4), None, "[x0, y0, x1, y1] m: where they go; default the world"),
-    "clearance": Field(Number(ge=0), 0.3, "[m] kept free around each robot's start and goals"),
-    "gap": Field(Number(ge=0), 0.1, "[m] between two generated obstacles"),
-    "thickness": Field(Number(gt=0), 0.1, "[m] of generated lines"),
+    "clearance": Field(Number(ge=0, le="1 km"), 0.3, "[m] kept free around each robot's start and goals"),
+    "gap": Field(Number(ge=0, le="1 km"), 0.1, "[m] between two generated obstacles"),
+    "thickness": Field(Number(ge="1 mm", le="100 m"), 0.1, "[m] of generated lines"),
     "attempts": Field(Number(integer=True, ge=1, le=10_000), 100, "draws per obstacle before it is left out"),
-    "seed": Field(Number(integer=True, ge=0), None, "a fixed layout; default the run's seed"),
+    "seed": Field(Number(integer=True, ge=0, le=2 ** 63 - 1), None, "a fixed layout; default the run's seed"),
 }
 
 

@@ -25,11 +25,15 @@ from .defaults import DEFAULTS
 from .schema import Ctx, Field, FilePath, Mapping, Number, Str, Vec
 from .yamlio import YDict, load_file
 
-__all__ = ["MAP_SCHEMA", "load_bitmap_map", "map_file_keys"]
+__all__ = ["MAP_SCHEMA", "MAX_PIXELS", "load_bitmap_map", "map_file_keys"]
+
+#: the largest map image read, in pixels (a 10,000 x 10,000 map): a bigger one is refused
+#: before its pixels are decoded (a small PNG file can hold a huge image)
+MAX_PIXELS = 100_000_000
 
 MAP_SCHEMA = Mapping({
     "image": Field(FilePath(), doc="PNG/PGM image, relative to the map file"),
-    "resolution": Field(Number(gt=0), doc="[m/pixel]"),
+    "resolution": Field(Number(ge="0.1 mm/px", le="10 m/px"), doc="[m/pixel]"),
     "origin": Field(Vec(3), (0.0, 0.0, 0.0), "world pose of the lower-left pixel [x, y, yaw(rad)]"),
     "occupied_thresh": Field(Number(ge=0, le=1), DEFAULTS["occupied_thresh"]),
     "free_thresh": Field(Number(ge=0, le=1), DEFAULTS["free_thresh"]),
@@ -69,20 +73,25 @@ def _levels(count: int, scale: float, spec: dict) -> np.ndarray:
 
 def load_bitmap_map(spec: Any, ctx: Ctx) -> OccupancyGrid:
     """Load a ROS map_server map (a path to its YAML, or the validated inline mapping)."""
+    keys: Any = {}      # where the keys are, for the line of an error about one of them
     if not isinstance(spec, dict):
         path = spec
         raw = map_file_keys(load_file(path, named_by=(ctx.file, ctx.path, ctx.line)), str(path))
-        spec = MAP_SCHEMA.check(raw, Ctx(file=str(path)))
-        ctx = Ctx(file=str(path))
+        spec = MAP_SCHEMA.check(raw, Ctx(file=str(path), line=getattr(raw, "line", None) or 1))
+        ctx, keys = Ctx(file=str(path), line=getattr(raw, "line", None) or 1), raw
     if abs(spec["origin"][2]) > 1e-12:
-        raise ctx.child("origin", {}).error(
+        raise ctx.child("origin", keys).error(
             "rotated maps are not supported: origin yaw must be 0 (arena reads a map in its own "
             "axes; rotate the image instead)", spec["origin"][2])
     if spec["free_thresh"] >= spec["occupied_thresh"]:
-        raise ctx.child("free_thresh", {}).error("expected free_thresh < occupied_thresh",
+        raise ctx.child("free_thresh", keys).error("expected free_thresh < occupied_thresh",
                                                  spec["free_thresh"])
     try:
         with Image.open(spec["image"]) as img:
+            width, height = img.size      # read from the header: the pixels are not decoded yet
+            if width * height > MAX_PIXELS:
+                raise ctx.child("image", keys).error(
+                    f"the image is {width} x {height} pixels, over the {MAX_PIXELS / 1e6:g} Mpx a map may have")
             img.load()
             mode = img.mode
             if mode in ("RGB", "RGBA", "P", "PA", "RGBX", "RGBa", "CMYK", "YCbCr", "LAB", "HSV"):
@@ -96,8 +105,8 @@ def load_bitmap_map(spec: Any, ctx: Ctx) -> OccupancyGrid:
                 level, alpha, free_at = la[..., 0], la[..., 1], _levels(256, 1.0, spec)
             else:
                 level, alpha, free_at = np.asarray(img.convert("L")), None, _levels(256, 1.0, spec)
-    except (UnidentifiedImageError, OSError, SyntaxError, ValueError) as exc:
-        raise ctx.child("image", {}).error(f"not a readable image: {spec['image']} ({exc.__class__.__name__})") from None
+    except (UnidentifiedImageError, Image.DecompressionBombError, OSError, SyntaxError, ValueError) as exc:
+        raise ctx.child("image", keys).error(f"not a readable image: {spec['image']} ({exc.__class__.__name__})") from None
     # unknown (neither free nor occupied) counts as occupied; so does a transparent pixel
     # (map_server: unknown); image row 0 is the top, the grid keeps row 0 at the bottom
     cells = ~free_at[level[::-1]]

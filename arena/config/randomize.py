@@ -107,10 +107,10 @@ class RandomizeSpec:
 _FIELDS = Mapping({
     "start": Field(_region(), None, "start poses: 'free' or [x0, y0, x1, y1]; absent: the file's"),
     "goal": Field(_region(), None, "goals: 'free' or [x0, y0, x1, y1]; absent: the file's"),
-    "clearance": Field(Number(ge=0), 0.1, "[m] from obstacles and the border, beyond the robot radius"),
-    "min_distance": Field(Number(ge=0), 0.0, "[m] between a robot's start and its goal"),
+    "clearance": Field(Number(ge=0, le="1 km"), 0.1, "[m] from obstacles and the border, beyond the robot radius"),
+    "min_distance": Field(Number(ge=0, le="10 km"), 0.0, "[m] between a robot's start and its goal"),
     "connected": Field(Bool(), True, "the goal in the piece of free space the robot starts in"),
-    "jitter": Field(Number(ge=0), 0.0, "[m] static obstacles moved by up to this"),
+    "jitter": Field(Number(ge=0, le="1 km"), 0.0, "[m] static obstacles moved by up to this"),
     "turn_deg": Field(Number(ge=0, le=180), 0.0, "[deg] and turned by up to this"),
     "noise": Field(Str(choices=tuple(NOISE_PRESETS)), None, "range-sensor noise preset"),
     "robots": Field(ListOf(Str(), min_len=1), None, "robots to place (default: every robot)"),

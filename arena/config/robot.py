@@ -138,12 +138,23 @@ class ControllerRef:
     params: MappingProxyType = field(default_factory=lambda: MappingProxyType({}))
     rate: float | None = None
     source: Source = field(default_factory=Source)
+    #: the params mapping as the file held it (with the line of each key), for the errors of
+    #: :func:`arena.config.params.check_params`
+    params_read: Any = field(default=None, compare=False, repr=False)
 
     @classmethod
     def build(cls, checked: Any, source: Source) -> "ControllerRef":
         if not isinstance(checked, dict):     # a name, or a controller given in Python
             return cls(checked, MappingProxyType({}), None, source)
-        return cls(checked["class"], frozen(checked["params"]), checked["rate"], source)
+        return cls(checked["class"], frozen(checked["params"]), checked["rate"], source, checked["params"])
+
+    def params_ctx(self) -> Ctx:
+        """Where the params are: their file, key path and line (each key's line is in
+        :attr:`params_read`)."""
+        where = self.source.child("params")
+        read = self.params_read
+        return Ctx(file=getattr(read, "file", None) or where.file, path=where.key,
+                   line=getattr(read, "line", None) or where.line)
 
     def to_dict(self) -> Any:
         if not self.params and self.rate is None:
@@ -206,13 +217,13 @@ def robot_model_schema() -> Build:
         "name": Field(Str(), None),
         "description": Field(Str(), None),
         "shape": Field(ShapeOf({}, "robot shape", body=True)),
-        "mass": Field(Number(gt=0), DEFAULTS["robot_mass"], "[kg]"),
-        "friction": Field(Number(ge=0), DEFAULTS["robot_friction"]),
-        "max_accel": Field(Number(gt=0), DEFAULTS["max_accel"],
+        "mass": Field(Number(ge="1 g", le="10 t"), DEFAULTS["robot_mass"], "[kg]"),
+        "friction": Field(Number(ge=0, le=10), DEFAULTS["robot_friction"]),
+        "max_accel": Field(Number(ge=1e-3, le="10000 m/s^2"), DEFAULTS["max_accel"],
                            "[m/s^2] bound of the control-body force (mass x max_accel)"),
-        "max_angular_accel": Field(Number(gt=0), DEFAULTS["max_angular_accel"], "[rad/s^2]"),
+        "max_angular_accel": Field(Number(ge=1e-3, le="100000 rad/s^2"), DEFAULTS["max_angular_accel"], "[rad/s^2]"),
         "drive": Field(Build(Typed(DRIVES.schemas, "drive type"), DriveSpec.build)),
-        "sensors": Field(ListOf(Build(Typed(SENSORS.schemas, "sensor type"), SensorSpec.build)), []),
+        "sensors": Field(ListOf(Build(Typed(SENSORS.schemas, "sensor type"), SensorSpec.build), max_len=64), []),
         "color": Field(Str(), None),
     }, name="robot model"), ModelSpec.build)
 
@@ -233,7 +244,7 @@ _CONTROLLER = Either((
     Mapping({"class": Field(Either((Str(), PyController()), "a controller's name, 'module:Class' or "
                                                             "'file.py:Class'")),
              "params": Field(KeywordArgs(), {}),
-             "rate": Field(Number(gt=0), None)}),
+             "rate": Field(Number(ge=1e-3, le="10 kHz"), None)}),
     Str(),
     PyController(),
 ), "a shipped controller's name (bug2), 'module:Class', 'file.py:Class' or {class: ..., params: {...}} "

@@ -36,7 +36,7 @@ from .defaults import DEFAULTS
 from .registry import SECTIONS
 from .resources import resolve
 from .robot import RobotSpec, robot_model_schema, robot_schema
-from .schema import Bool, Ctx, Field, ListOf, Mapping, Number, Str, describe
+from .schema import INT_LIMIT, Bool, Ctx, Field, ListOf, Mapping, Number, Str, describe
 from .specs import Build, Source, dump, spec_dict
 from .world import WorldSpec, world_schema
 from .yamlio import YDict, load_file, loads
@@ -63,8 +63,8 @@ class RecordSpec:
 
 
 _RECORD = Mapping({
-    "rate": Field(Number(gt=0), DEFAULTS["record_rate"], "[Hz] trajectory samples"),
-    "max_points": Field(Number(integer=True, ge=16), DEFAULTS["record_max_points"]),
+    "rate": Field(Number(ge=1e-3, le="10 kHz"), DEFAULTS["record_rate"], "[Hz] trajectory samples"),
+    "max_points": Field(Number(integer=True, ge=16, le=10_000_000), DEFAULTS["record_max_points"]),
     "sensors": Field(Bool(), False, "record every sensor reading"),
 }, name="record")
 
@@ -134,18 +134,21 @@ def scenario_schema() -> Build:
     return Build(Mapping({
         "name": Field(Str(), None),
         "description": Field(Str(), None),
-        "seed": Field(Number(integer=True, ge=0), DEFAULTS["seed"]),
-        "dt": Field(Number(gt=0, le=0.1), DEFAULTS["dt"], "[s] physics step"),
-        "max_time": Field(Number(gt=0), DEFAULTS["max_time"], "[s]"),
-        "goal_tolerance": Field(Number(gt=0), DEFAULTS["goal_tolerance"], "[m]"),
+        "seed": Field(Number(integer=True, ge=0, le=INT_LIMIT), DEFAULTS["seed"]),
+        "dt": Field(Number(ge="0.1 ms", le="0.1 s"), DEFAULTS["dt"], "[s] physics step"),
+        "max_time": Field(Number(gt=0, le="1e9 s"), DEFAULTS["max_time"], "[s]"),
+        "goal_tolerance": Field(Number(ge="0.1 mm", le="1 km"), DEFAULTS["goal_tolerance"], "[m]"),
         "world": Field(world_schema()),
-        "robots": Field(ListOf(robot_schema()), []),
+        "robots": Field(ListOf(robot_schema(), max_len=MAX_ROBOTS), []),
         "record": Field(Build(_RECORD, RecordSpec.build), RecordSpec()),
         **{name: Field(schema, None) for name, schema in SECTIONS.schemas().items()},
     }, name="scenario"), ScenarioSpec.build)
 
 
 # includes ---------------------------------------------------------------------------------------
+
+#: robots a scenario may have (a swarm of a thousand; more is refused before any is read)
+MAX_ROBOTS = 1_000
 
 def _load_ref(container: Any, key: Any, path_text: Any, what: str, ctx_path: str,
               chain: tuple[str, ...] = (), kind: str = "worlds") -> Any:
@@ -191,11 +194,16 @@ def resolve_includes(doc: Any, *, depth: int = 0, chain: tuple[str, ...] = ()) -
             inc = resolve_includes(inc, depth=depth + 1, chain=chain)["world"]
         doc["world"] = inc
     robots = doc.get("robots")
-    if isinstance(robots, list):
+    if isinstance(robots, list) and len(robots) <= MAX_ROBOTS:   # a longer list is refused unread
+        read: dict[tuple[Any, str], Any] = {}   # a model file many robots name is read once
         for i, robot in enumerate(robots):
             if isinstance(robot, dict) and isinstance(robot.get("model"), str):
-                robot["model"] = _load_ref(robot, "model", robot["model"], "robot model",
-                                           f"robots[{i}].model", kind="robots")
+                key = (getattr(robot, "file", None), robot["model"])
+                if key not in read:
+                    read[key] = _load_ref(robot, "model", robot["model"], "robot model", f"robots[{i}].model",
+                                          kind="robots")
+                # each robot its own copy: an override of one robot's model changes only it
+                robot["model"] = copy.deepcopy(read[key])
     return doc
 
 

@@ -28,7 +28,7 @@ from .resources import resolve
 __all__ = [
     "REQUIRED", "Ctx", "Spec", "Field", "Number", "Bool", "Str", "Vec", "Pose", "ListOf",
     "FilePath", "AnyValue", "KeywordArgs", "Mapping", "Typed", "Either", "describe", "quantity",
-    "UNITS", "INT_LIMIT",
+    "UNITS", "INT_LIMIT", "coordinate", "angle_deg", "Nullable", "PlainData",
 ]
 
 REQUIRED: Any = object()
@@ -102,7 +102,7 @@ class KeywordArgs(Spec):
     def check(self, value: Any, ctx: Ctx) -> Any:
         if not isinstance(value, dict) or not all(isinstance(k, str) for k in value):
             raise self.fail(ctx, value)
-        return dict(value)
+        return value if type(value) is not dict else dict(value)   # a mapping read from a file keeps its lines
 
 
 # ---------------------------------------------------------------------------------- numbers
@@ -287,23 +287,41 @@ class ListOf(Spec):
 
     @property
     def expected(self) -> str:  # type: ignore[override]
-        n = f"at least {self.min_len} " if self.min_len else ""
+        if self.max_len is not None:
+            n = f"{self.min_len} to {self.max_len:,} "
+        else:
+            n = f"at least {self.min_len} " if self.min_len else ""
         return f"a list of {n}items, each {self.item.expected}"
 
     def check(self, value: Any, ctx: Ctx) -> Any:
         if not isinstance(value, list):
             raise self.fail(ctx, value)
         if len(value) < self.min_len or (self.max_len is not None and len(value) > self.max_len):
+            # checked before any item: a list of a million items fails at once
             raise self.fail(ctx, value)
         return [self.item.check(v, ctx.child(i, value)) for i, v in enumerate(value)]
 
 
+def coordinate() -> Number:
+    """A world coordinate [m]: within 10 km of the origin (a world is at most 1 km wide)."""
+    return Number(ge="-10 km", le="10 km")
+
+
+def angle_deg() -> Number:
+    """An angle in degrees, within 100 turns either way."""
+    return Number(ge="-36000 deg", le="36000 deg")
+
+
+_COORDINATE, _HEADING = coordinate(), angle_deg()
+
+
 @dataclass
 class Vec(Spec):
-    """A fixed-length list of numbers, returned as a tuple of floats."""
+    """A fixed-length list of numbers, returned as a tuple of floats (by default
+    coordinates: :func:`coordinate`)."""
 
     n: int
-    item: Number = field(default_factory=Number)
+    item: Number = field(default_factory=coordinate)
 
     @property
     def expected(self) -> str:  # type: ignore[override]
@@ -323,9 +341,62 @@ class Pose(Spec):
     def check(self, value: Any, ctx: Ctx) -> Any:
         if not isinstance(value, list) or len(value) not in (2, 3):
             raise self.fail(ctx, value)
-        nums = [Number().check(v, ctx.child(i, value)) for i, v in enumerate(value)]
+        nums = [(_COORDINATE if i < 2 else _HEADING).check(v, ctx.child(i, value)) for i, v in enumerate(value)]
         heading = math.radians(nums[2]) if len(nums) == 3 else 0.0
         return (nums[0], nums[1], heading)
+
+
+@dataclass
+class Nullable(Spec):
+    """``null`` (kept as ``None``) or a value of ``spec``."""
+
+    spec: Spec
+
+    @property
+    def expected(self) -> str:  # type: ignore[override]
+        return f"{self.spec.expected} or null"
+
+    def check(self, value: Any, ctx: Ctx) -> Any:
+        return None if value is None else self.spec.check(value, ctx)
+
+
+@dataclass
+class PlainData(Spec):
+    """Any YAML data (mappings with string keys, lists, strings, booleans, null, numbers),
+    returned as plain ``dict``/``list`` values; numbers must be finite and within
+    ``limit``, and the whole value at most ``max_items`` items.
+
+    >>> PlainData().check({"a": [1, 2.5, None]}, Ctx())
+    {'a': [1, 2.5, None]}
+    """
+
+    limit: float = 1e9
+    max_items: int = 10_000
+    expected = "plain data (mappings, lists, strings, booleans, finite numbers)"
+
+    def check(self, value: Any, ctx: Ctx) -> Any:
+        budget = [self.max_items]
+        return self._plain(value, ctx, budget)
+
+    def _plain(self, value: Any, ctx: Ctx, budget: list[int]) -> Any:
+        budget[0] -= 1
+        if budget[0] < 0:
+            raise ctx.error(f"too much data: more than {self.max_items:,} items")
+        if value is None or isinstance(value, (bool, str)):
+            return str(value) if isinstance(value, str) else value
+        if isinstance(value, (int, float)):
+            return Number(ge=-self.limit, le=self.limit).check(value, ctx) if not isinstance(value, int) \
+                else Number(integer=True, ge=-self.limit, le=self.limit).check(value, ctx)
+        if isinstance(value, dict):
+            out = {}
+            for key, item in value.items():
+                if not isinstance(key, str):
+                    raise ctx.child(key, value).error("a key must be a string", key)
+                out[key] = self._plain(item, ctx.child(key, value), budget)
+            return out
+        if isinstance(value, (list, tuple)):
+            return [self._plain(item, ctx.child(i, value), budget) for i, item in enumerate(value)]
+        raise self.fail(ctx, value)
 
 
 @dataclass
@@ -381,7 +452,9 @@ class Mapping(Spec):
 
     def check(self, value: Any, ctx: Ctx) -> Any:
         if not isinstance(value, dict):
-            raise self.fail(ctx, value, f"a mapping with keys {', '.join(self.fields)}")
+            # the whole of a file that is not a mapping: its first line is the place
+            where = ctx if ctx.line is not None or ctx.path else Ctx(ctx.file, ctx.path, getattr(value, "line", None) or 1)
+            raise self.fail(where, value, f"a mapping with keys {', '.join(self.fields)}")
         for key in value:
             if key not in self.fields:
                 hint = difflib.get_close_matches(str(key), [str(k) for k in self.fields], n=1)

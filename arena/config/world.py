@@ -80,10 +80,10 @@ class ShapeOf(Typed):
 OBSTACLE_FIELDS = {
     "name": Field(Str(), None, "name reported in events"),
     "tag": Field(Str(), None, "tag used by game rules"),
-    "friction": Field(Number(ge=0), DEFAULTS["obstacle_friction"], "contact friction"),
+    "friction": Field(Number(ge=0, le=10), DEFAULTS["obstacle_friction"], "contact friction"),
     "movable": Field(Bool(), False, "a dynamic body robots can push"),
-    "mass": Field(Number(gt=0), DEFAULTS["movable_mass"], "[kg], movable only"),
-    "floor_friction": Field(Number(ge=0), DEFAULTS["movable_floor_friction"],
+    "mass": Field(Number(ge="1 g", le="10 t"), DEFAULTS["movable_mass"], "[kg], movable only"),
+    "floor_friction": Field(Number(ge=0, le=10), DEFAULTS["movable_floor_friction"],
                             "Coulomb coefficient against the floor, movable only"),
     "behavior": Field(behavior_schema(), None, "moves by itself (arena.behaviors); not with movable"),
 }
@@ -299,14 +299,14 @@ def world_schema() -> Build:
     return Build(Mapping({
         "name": Field(Str(), None),
         "description": Field(Str(), None),
-        "size": Field(Vec(2, Number(gt=0)), None, "[w, h] m (default with a map: the map's extent)"),
+        "size": Field(Vec(2, Number(ge="1 cm", le="1 km")), None, "[w, h] m (default with a map: the map's extent)"),
         "origin": Field(Vec(2), None, "[x, y] m of the lower-left corner (default (0, 0), or the map's origin "
                                       "when size is left out)"),
         "border": Field(Bool(), DEFAULTS["border"]),
-        "border_thickness": Field(Number(gt=0), DEFAULTS["border_thickness"]),
+        "border_thickness": Field(Number(ge="1 mm", le="10 m"), DEFAULTS["border_thickness"]),
         "map": Field(Build(Either((FilePath(shipped="maps"), MAP_SCHEMA), "a path to a ROS map YAML or an inline map"),
                            MapSpec.build), None),
-        "obstacles": Field(ListOf(Build(ShapeOf(OBSTACLE_FIELDS, "obstacle type"), ObstacleSpec.build)), []),
-        "zones": Field(ListOf(Build(ShapeOf(ZONE_FIELDS, "zone type"), ZoneSpec.build)), []),
+        "obstacles": Field(ListOf(Build(ShapeOf(OBSTACLE_FIELDS, "obstacle type"), ObstacleSpec.build), max_len=10_000), []),
+        "zones": Field(ListOf(Build(ShapeOf(ZONE_FIELDS, "zone type"), ZoneSpec.build), max_len=1_000), []),
         "generate": Field(GENERATE_SCHEMA, None, "obstacles drawn from the run's seed (arena.config.generate)"),
     }, name="world", check_extra=_check_extent), WorldSpec.build)

@@ -56,8 +56,10 @@ MAX_DEPTH = 100
 #: Values that aliases may add to a document beyond its own nodes (a robot model shared by
 #: a thousand robots adds some 50,000; a "billion laughs" file, 10^9).
 MAX_ALIAS_EXPANSION = 1_000_000
-#: Largest YAML file read [bytes] (10,000 obstacles take about 1 MB).
-MAX_FILE_BYTES = 16 * 2 ** 20
+#: Largest YAML file read [bytes]: 10,000 obstacles (as many as a world may have) take about
+#: 0.75 MB, a thousand robots with inline models less; a bigger file would take tens of seconds
+#: to read before the list bounds could refuse it.
+MAX_FILE_BYTES = 2 * 2 ** 20
 #: Suffixes of the files a YAML file may include.
 YAML_SUFFIXES = (".yaml", ".yml")
 
@@ -456,8 +458,8 @@ def read_yaml_text(path: str | Path, *, named_by: tuple[str | None, str | None, 
     if not stat.S_ISREG(info.st_mode):
         raise ConfigError(f"{subject}{_kind(info.st_mode)}, not a regular file", **where)
     limit = f"{subject}larger than {max_bytes / 2 ** 20:g} MiB (the limit for a YAML file)"
-    if info.st_size > max_bytes:
-        raise ConfigError(limit, **where)
+    if info.st_size > max_bytes:   # the whole file is too big: its first line is the place
+        raise ConfigError(limit, **(where if include else {**where, "line": 1}))
     try:
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
     except OSError as exc:

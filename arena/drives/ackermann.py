@@ -38,12 +38,12 @@ def _check(out: dict, ctx: Ctx) -> None:
 
 
 SCHEMA = Mapping({
-    "wheel_radius": Field(Number(gt=0), doc="r [m]"),
-    "track": Field(Number(gt=0), doc="2 L1 [m]: distance between the left and right wheels"),
-    "wheelbase": Field(Number(gt=0), doc="L2 [m]: distance between the axles"),
+    "wheel_radius": Field(Number(ge="1 mm", le="10 m"), doc="r [m]"),
+    "track": Field(Number(ge="1 mm", le="100 m"), doc="2 L1 [m]: distance between the left and right wheels"),
+    "wheelbase": Field(Number(ge="1 mm", le="100 m"), doc="L2 [m]: distance between the axles"),
     "max_steer_deg": Field(Number(gt=0, lt=90), 35.0, "[deg] limit of the effective steering angle"),
     "max_steer_rate_deg": Field(Number(gt=0, allow_inf=True), 90.0, "[deg/s] steering rate limit"),
-    "rear_axle_x": Field(Number(), 0.0, "[m] body-frame x of the rear axle (0: the body origin is the "
+    "rear_axle_x": Field(Number(ge="-100 m", le="100 m"), 0.0, "[m] body-frame x of the rear axle (0: the body origin is the "
                                         "rear-axle centre, which moves straight ahead)"),
     **common_fields(),
 }, name="ackermann drive", check_extra=_check)
@@ -176,3 +176,7 @@ class AckermannDrive(Drive):
 
     def max_speed(self) -> float:
         return self.r * self.max_wheel_speed
+
+    def max_turn_rate(self) -> float:
+        # the tightest turn at top speed: omega = v tan(max_steer) / wheelbase
+        return self.max_speed() * math.tan(self.max_steer) / self.wheelbase

@@ -29,6 +29,7 @@ many robots. ``wheel_speeds`` and ``wheel_angles`` are read-only numpy copies ma
 
 from __future__ import annotations
 
+import itertools
 import math
 from typing import Any, ClassVar, Sequence
 
@@ -47,7 +48,7 @@ __all__ = ["Drive", "common_fields", "NOISE_DEFAULT"]
 NOISE_DEFAULT = {"sigma": 0.0, "slip": 0.0}
 
 NOISE = Mapping({
-    "sigma": Field(Number(ge=0), 0.0, "[rad/s] standard deviation of Gaussian noise added to each wheel's "
+    "sigma": Field(Number(ge=0, le="10000 rad/s"), 0.0, "[rad/s] standard deviation of Gaussian noise added to each wheel's "
                                       "speed every step (McGough §3.13)"),
     "slip": Field(Number(ge=0, lt=1), 0.0, "relative standard deviation of each wheel's delivered speed: "
                                            "the wheel turns at (1 + e) times its speed, e ~ N(0, slip^2)"),
@@ -63,7 +64,7 @@ def _frozen(values: list[float]) -> np.ndarray:
 def common_fields() -> dict[str, Field]:
     """YAML keys every drive accepts."""
     return {
-        "max_wheel_speed": Field(Number(gt=0), 20.0, "[rad/s] wheel speed limit"),
+        "max_wheel_speed": Field(Number(gt=0, le="10000 rad/s"), 20.0, "[rad/s] wheel speed limit"),
         "max_wheel_accel": Field(Number(gt=0, allow_inf=True), float("inf"),
                                  "[rad/s^2] wheel acceleration limit (inf: none)"),
         "ideal": Field(Bool(), False, "the book's discrete kinematics: wheels and steering take their "
@@ -191,6 +192,16 @@ class Drive:
     def max_speed(self) -> float:
         """The fastest forward speed this drive can reach [m/s]."""
         raise NotImplementedError
+
+    def max_turn_rate(self) -> float:
+        """The fastest turn this drive can make [rad/s], for the physics sub-step count: the
+        largest ``|omega|`` of :meth:`twist` with every wheel at plus or minus
+        ``max_wheel_speed`` (at the drive's current state; a steered drive overrides it)."""
+        w = self.max_wheel_speed
+        if not self._n:
+            return 0.0
+        return max(abs(self.twist([s * w for s in signs])[2])
+                   for signs in itertools.product((-1.0, 1.0), repeat=min(self._n, 8)))
 
     # wheel state -----------------------------------------------------------------------------------
     @property

@@ -40,11 +40,11 @@ class DDDCommand(NamedTuple):
 
 
 SCHEMA = Mapping({
-    "wheel_radius": Field(Number(gt=0), doc="r [m]"),
-    "pod_half_axle": Field(Number(gt=0), doc="L [m]: pivot to each wheel of a pod"),
-    "pod_offset": Field(Number(gt=0), doc="d [m]: centroid to each pivot"),
+    "wheel_radius": Field(Number(ge="1 mm", le="10 m"), doc="r [m]"),
+    "pod_half_axle": Field(Number(ge="1 mm", le="100 m"), doc="L [m]: pivot to each wheel of a pod"),
+    "pod_offset": Field(Number(ge="1 mm", le="100 m"), doc="d [m]: centroid to each pivot"),
     "pivots": Field(Str(BRAKE_STATES), "locked", "initial state of both pivot brakes"),
-    "pod_gain": Field(Number(gt=0), 5.0, "[1/s] how fast a Twist command turns the pods"),
+    "pod_gain": Field(Number(gt=0, le=1e4), 5.0, "[1/s] how fast a Twist command turns the pods"),
     **common_fields(),
 }, name="ddd drive")
 

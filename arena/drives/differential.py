@@ -13,8 +13,8 @@ from .base import Drive, common_fields
 __all__ = ["DifferentialDrive"]
 
 SCHEMA = Mapping({
-    "wheel_radius": Field(Number(gt=0), doc="r [m]"),
-    "axle_half_length": Field(Number(gt=0), doc="L [m]: half the distance between the wheels"),
+    "wheel_radius": Field(Number(ge="1 mm", le="10 m"), doc="r [m]"),
+    "axle_half_length": Field(Number(ge="1 mm", le="100 m"), doc="L [m]: half the distance between the wheels"),
     **common_fields(),
 }, name="differential drive")
 

@@ -41,15 +41,15 @@ class FWSCommand(NamedTuple):
 
 
 SCHEMA = Mapping({
-    "wheel_radius": Field(Number(gt=0), doc="r [m]"),
-    "half_wheelbase": Field(Number(gt=0), doc="[m] centre to the front (or rear) hinges"),
-    "half_track": Field(Number(gt=0), doc="[m] centre to the left (or right) hinges"),
-    "axle_half_length": Field(Number(gt=0), doc="L [m]: hinge to wheel"),
+    "wheel_radius": Field(Number(ge="1 mm", le="10 m"), doc="r [m]"),
+    "half_wheelbase": Field(Number(ge="1 mm", le="100 m"), doc="[m] centre to the front (or rear) hinges"),
+    "half_track": Field(Number(ge="1 mm", le="100 m"), doc="[m] centre to the left (or right) hinges"),
+    "axle_half_length": Field(Number(ge="1 mm", le="100 m"), doc="L [m]: hinge to wheel"),
     "brakes": Field(Str(BRAKE_STATES), "locked", "initial state of the four axle brakes"),
     "max_axle_deg": Field(Number(gt=0, le=90), 90.0, "[deg] axle angle limit (mechanical stop)"),
     "align_tol_deg": Field(Number(gt=0, lt=45), 1.0,
                            "[deg] a Twist drives once every axle is this close to its angle"),
-    "axle_gain": Field(Number(gt=0), 5.0, "[1/s] how fast a Twist command swings the axles"),
+    "axle_gain": Field(Number(gt=0, le=1e4), 5.0, "[1/s] how fast a Twist command swings the axles"),
     **common_fields(),
 }, name="fws drive")
 

@@ -28,9 +28,9 @@ class MecanumWheels(NamedTuple):
 
 
 SCHEMA = Mapping({
-    "wheel_radius": Field(Number(gt=0), doc="r [m]"),
-    "half_wheelbase": Field(Number(gt=0), doc="L2 [m]: centre to the front (or back) axle"),
-    "half_track": Field(Number(gt=0), doc="L1 [m]: centre to the left (or right) wheels"),
+    "wheel_radius": Field(Number(ge="1 mm", le="10 m"), doc="r [m]"),
+    "half_wheelbase": Field(Number(ge="1 mm", le="100 m"), doc="L2 [m]: centre to the front (or back) axle"),
+    "half_track": Field(Number(ge="1 mm", le="100 m"), doc="L1 [m]: centre to the left (or right) wheels"),
     **common_fields(),
 }, name="mecanum drive")
 

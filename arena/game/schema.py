@@ -56,8 +56,8 @@ TRIGGER_SCHEMA = Mapping({
     "robot": Field(Str(), None, "only this robot (default: any robot, unless `tag` is given)"),
     "team": Field(Str(), None, "only robots of this team"),
     "tag": Field(Str(), None, "movable objects with this tag instead of robots"),
-    "every": Field(Number(gt=0), 1.0, "[s] period of on_stay"),
-    "score": Field(Number(), 0.0, "points added (negative: taken) when the trigger fires"),
+    "every": Field(Number(ge="1 ms", le="1000 h"), 1.0, "[s] period of on_stay"),
+    "score": Field(Number(ge=-1e12, le=1e12), 0.0, "points added (negative: taken) when the trigger fires"),
     "to": Field(Str(), None, "who scores: 'self' (robots' default), 'last_touch' (objects' "
                              "default: the robot that last touched it), a robot or a team"),
     "once": Field(Bool(), False, "fire at most once per robot or object over the match"),
@@ -66,9 +66,9 @@ TRIGGER_SCHEMA = Mapping({
 
 TIMER_SCHEMA = Mapping({
     "name": Field(Str(), None),
-    "at": Field(Number(ge=0), None, "[s] fire once at this time"),
-    "every": Field(Number(gt=0), None, "[s] fire periodically"),
-    "score": Field(Number(), 0.0),
+    "at": Field(Number(ge=0, le="1000 h"), None, "[s] fire once at this time"),
+    "every": Field(Number(ge="1 ms", le="1000 h"), None, "[s] fire periodically"),
+    "score": Field(Number(ge=-1e12, le=1e12), 0.0),
     "to": Field(Str(), None, "a robot, a team, or 'all'"),
 }, name="timer", check_extra=_check_timer)
 
@@ -79,15 +79,15 @@ END_SCHEMAS: dict[str, Mapping] = {
     "all_in_zone": Mapping({"tag": Field(Str()), "zone": Field(Str())}),
     "leaves_arena": Mapping(dict(_subject)),
     "last_standing": Mapping({}),
-    "time_limit": Mapping({"time": Field(Number(gt=0), doc="[s]")}),
-    "score": Mapping({"threshold": Field(Number()), "who": Field(Str(), None, "default: any competitor")}),
+    "time_limit": Mapping({"time": Field(Number(gt=0, le="1000 h"), doc="[s]")}),
+    "score": Mapping({"threshold": Field(Number(ge=-1e12, le=1e12)), "who": Field(Str(), None, "default: any competitor")}),
 }
 
 PENALTY_SCHEMA = Mapping({
-    "collision": Field(Number(ge=0), 0.0, "points taken per contact begin"),
+    "collision": Field(Number(ge=0, le=1e12), 0.0, "points taken per contact begin"),
     "collision_with": Field(ListOf(Str(COLLISION_KINDS)), ["wall", "obstacle", "map"],
                             "what a penalised contact is with"),
-    "leave_arena": Field(Number(ge=0), 0.0, "points taken when a robot leaves the arena"),
+    "leave_arena": Field(Number(ge=0, le=1e12), 0.0, "points taken when a robot leaves the arena"),
 }, name="penalties")
 
 @dataclass(frozen=True)
@@ -212,8 +212,8 @@ _GAME = Mapping({
                                 "(default: the world rectangle)"),
     "scoring": Field(Str(("auto", "teams", "robots")), "auto",
                      "auto: by team when any robot has a `team`, else by robot"),
-    "triggers": Field(ListOf(TRIGGER_SPEC), []),
-    "timers": Field(ListOf(TIMER_SPEC), []),
+    "triggers": Field(ListOf(TRIGGER_SPEC, max_len=1_000), []),
+    "timers": Field(ListOf(TIMER_SPEC, max_len=1_000), []),
     "end": Field(ListOf(Build(Typed(lambda: END_SCHEMAS, "end condition"), EndSpec.build)), []),
     "penalties": Field(PENALTY_SPEC, PenaltySpec()),
 }, name="game")

@@ -29,7 +29,7 @@ def common_fields(default_rate: float | None) -> dict[str, Field]:
     """YAML keys every sensor accepts: ``name``, ``rate`` [Hz] and ``mount``."""
     return {
         "name": Field(Str(), None, "defaults to the type, numbered when repeated"),
-        "rate": Field(Number(gt=0), default_rate, "[Hz]; default " + ("every step" if default_rate is None else f"{default_rate:g} Hz")),
+        "rate": Field(Number(ge=1e-3, le="10 kHz"), default_rate, "[Hz]; default " + ("every step" if default_rate is None else f"{default_rate:g} Hz")),
         "mount": Field(PoseSpec(), (0.0, 0.0, 0.0), "[x, y, heading_deg] on the body"),
     }
 

@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from ..config.schema import Ctx, Field, Mapping, Number
+from ..config.schema import Ctx, Field, Mapping, Number, angle_deg
 from ..config.registry import SENSORS
 from .base import Sensor, common_fields
 from .range import ring_angles
@@ -37,11 +37,11 @@ def _check(out: dict, ctx: Ctx) -> None:
 
 SCHEMA = Mapping({
     **common_fields(None),
-    "count": Field(Number(integer=True, gt=0), 8, "number of switches"),
-    "start_deg": Field(Number(), 0.0, "body-frame angle of switch 0"),
-    "end_deg": Field(Number(), 315.0, "angle of the last switch"),
+    "count": Field(Number(integer=True, gt=0, le=1_000), 8, "number of switches"),
+    "start_deg": Field(angle_deg(), 0.0, "body-frame angle of switch 0"),
+    "end_deg": Field(angle_deg(), 315.0, "angle of the last switch"),
     "sector_deg": Field(Number(gt=0, le=360), None, "width each switch covers (default: the spacing)"),
-    "debounce": Field(Number(ge=0), 0.0, "[s] a switch changes only after its raw state held this long"),
+    "debounce": Field(Number(ge=0, le="1 h"), 0.0, "[s] a switch changes only after its raw state held this long"),
 }, name="bump ring", check_extra=_check)
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from ..config.schema import Field, Mapping, Number
+from ..config.schema import Field, Mapping, Number, angle_deg
 from ..config.registry import SENSORS
 from .base import Sensor, common_fields
 from .readings import Heading
@@ -14,8 +14,8 @@ __all__ = ["Compass"]
 
 SCHEMA = Mapping({
     **common_fields(None),
-    "sigma_deg": Field(Number(ge=0), 0.0, "std of the heading noise"),
-    "bias_deg": Field(Number(), 0.0, "constant heading error"),
+    "sigma_deg": Field(Number(ge=0, le="360 deg"), 0.0, "std of the heading noise"),
+    "bias_deg": Field(angle_deg(), 0.0, "constant heading error"),
 }, name="compass")
 
 

@@ -67,14 +67,14 @@ class Detections(NamedTuple):
 
 
 NOISE = Mapping({
-    "range": Field(Number(ge=0), 0.0, "[m] std of each detection's range error"),
-    "bearing_deg": Field(Number(ge=0), 0.0, "std of each detection's bearing error"),
+    "range": Field(Number(ge=0, le="1 km"), 0.0, "[m] std of each detection's range error"),
+    "bearing_deg": Field(Number(ge=0, le="360 deg"), 0.0, "std of each detection's bearing error"),
     "miss": Field(Number(ge=0, le=1), 0.0, "probability a visible target is not reported"),
 }, name="fov noise")
 
 SCHEMA = Mapping({
     **common_fields(10.0),
-    "range": Field(Number(gt=0), 5.0, "[m] the farthest centre it detects"),
+    "range": Field(Number(gt=0, le="10 km"), 5.0, "[m] the farthest centre it detects"),
     "fov_deg": Field(Number(gt=0, le=360), 90.0, "field of view centred on the mount heading"),
     "robots": Field(Bool(), True, "detect the other robots"),
     "tags": Field(ListOf(Str()), None, "detect only movable or moving obstacles with these tags; default all"),

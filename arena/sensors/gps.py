@@ -22,8 +22,8 @@ __all__ = ["GPS"]
 
 SCHEMA = Mapping({
     **common_fields(DEFAULTS["rate_gps"]),
-    "sigma": Field(Number(ge=0), 0.0, "[m] std of the white position noise (per axis)"),
-    "drift": Field(Number(ge=0), 0.0, "[m/sqrt(s)] random-walk error growth (per axis)"),
+    "sigma": Field(Number(ge=0, le="1 km"), 0.0, "[m] std of the white position noise (per axis)"),
+    "drift": Field(Number(ge=0, le=1000), 0.0, "[m/sqrt(s)] random-walk error growth (per axis)"),
     "probability": Field(Number(ge=0, le=1), 1.0, "probability of a valid fix per sample"),
 }, name="gps")
 

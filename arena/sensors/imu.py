@@ -20,8 +20,8 @@ from .readings import IMUReading
 __all__ = ["IMU"]
 
 _CHANNEL = Mapping({
-    "sigma": Field(Number(ge=0), 0.0, "std of the white noise"),
-    "bias": Field(Number(), 0.0, "constant offset"),
+    "sigma": Field(Number(ge=0, le=1e6), 0.0, "std of the white noise"),
+    "bias": Field(Number(ge=-1e6, le=1e6), 0.0, "constant offset"),
 }, name="IMU channel")
 _ZERO = {"sigma": 0.0, "bias": 0.0}
 

@@ -22,7 +22,7 @@ from ..config.schema import Bool, Field, Mapping, Number
 __all__ = ["RANGE_NOISE", "RANGE_NOISE_DEFAULT", "apply_range_noise", "noise_field"]
 
 RANGE_NOISE = Mapping({
-    "sigma": Field(Number(ge=0), 0.0, "[m] standard deviation of the Gaussian range noise"),
+    "sigma": Field(Number(ge=0, le="1 km"), 0.0, "[m] standard deviation of the Gaussian range noise"),
     "proportional": Field(Bool(), False, "when true, sigma is relative: std = sigma x range"),
     "dropout": Field(Number(ge=0, le=1), 0.0, "probability that a reading is lost (reads inf)"),
 }, name="range noise")

@@ -23,8 +23,8 @@ __all__ = ["WheelEncoders"]
 
 SCHEMA = Mapping({
     **common_fields(None),
-    "ticks_per_rev": Field(Number(integer=True, gt=0), 360, "ticks per wheel revolution"),
-    "sigma": Field(Number(ge=0), 0.0, "relative std of each sample's increment (slip)"),
+    "ticks_per_rev": Field(Number(integer=True, gt=0, le=10_000_000), 360, "ticks per wheel revolution"),
+    "sigma": Field(Number(ge=0, le=10), 0.0, "relative std of each sample's increment (slip)"),
 }, name="encoders")
 
 

@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from ..config.schema import Ctx, Field, Mapping, Number, Str, Vec
+from ..config.schema import Ctx, Field, Mapping, Number, Str, Vec, angle_deg
 from ..config.registry import SENSORS
 from .base import Sensor, common_fields
 from .noise import apply_range_noise, noise_field
@@ -100,9 +100,9 @@ def _check_lidar(out: dict, ctx: Ctx) -> None:
 
 LIDAR_SCHEMA = Mapping({
     **common_fields(10.0),
-    "beams": Field(Number(integer=True, gt=0), 360, "number of beams"),
-    "fov_deg": Field(Number(gt=0), 360.0, "field of view, centred on the mount heading"),
-    "range": Field(Vec(2, Number(ge=0)), (0.05, 10.0), "[min, max] m"),
+    "beams": Field(Number(integer=True, gt=0, le=100_000), 360, "number of beams"),
+    "fov_deg": Field(Number(gt=0, le="36000 deg"), 360.0, "field of view, centred on the mount heading"),
+    "range": Field(Vec(2, Number(ge=0, le="10 km")), (0.05, 10.0), "[min, max] m"),
     "noise": noise_field(),
 }, name="lidar", check_extra=_check_lidar)
 
@@ -157,15 +157,15 @@ def _check_sonar(out: dict, ctx: Ctx) -> None:
 
 SONAR_SCHEMA = Mapping({
     **common_fields(10.0),
-    "count": Field(Number(integer=True, gt=0), 1, "sensors in the ring"),
-    "start_deg": Field(Number(), 0.0, "angle of the first sensor (body frame, from the mount)"),
-    "end_deg": Field(Number(), 0.0, "angle of the last sensor"),
-    "ring_radius": Field(Number(ge=0), 0.0, "[m] distance of each sensor from the mount"),
+    "count": Field(Number(integer=True, gt=0, le=1_000), 1, "sensors in the ring"),
+    "start_deg": Field(angle_deg(), 0.0, "angle of the first sensor (body frame, from the mount)"),
+    "end_deg": Field(angle_deg(), 0.0, "angle of the last sensor"),
+    "ring_radius": Field(Number(ge=0, le="100 m"), 0.0, "[m] distance of each sensor from the mount"),
     "cone_deg": Field(Number(gt=0, le=180), 30.0, "full beam width (20-40 typical)"),
-    "rays": Field(Number(integer=True, gt=0), 9, "rays sampling each cone"),
+    "rays": Field(Number(integer=True, gt=0, le=1_000), 9, "rays sampling each cone"),
     "max_incidence_deg": Field(Number(ge=0, le=90), 90.0,
                                "echoes off surfaces hit more obliquely than this are lost"),
-    "range": Field(Vec(2, Number(ge=0)), (0.03, 4.0), "[min, max] m"),
+    "range": Field(Vec(2, Number(ge=0, le="10 km")), (0.03, 4.0), "[min, max] m"),
     "noise": noise_field(),
 }, name="sonar", check_extra=_check_sonar)
 
@@ -271,22 +271,22 @@ def _check_ir(out: dict, ctx: Ctx) -> None:
 
 
 IR_CURVE = Mapping({
-    "k": Field(Number(gt=0), 0.2171, "[V m] gain of V = k/(d + d0) + v0"),
-    "d0": Field(Number(ge=0), 0.0, "[m] distance offset"),
-    "v0": Field(Number(ge=0), 0.1286, "[V] voltage offset"),
+    "k": Field(Number(gt=0, le=1e6), 0.2171, "[V m] gain of V = k/(d + d0) + v0"),
+    "d0": Field(Number(ge=0, le="100 m"), 0.0, "[m] distance offset"),
+    "v0": Field(Number(ge=0, le=1e6), 0.1286, "[V] voltage offset"),
 }, name="IR curve")
 
 IR_SCHEMA = Mapping({
     **common_fields(10.0),
-    "range": Field(Vec(2, Number(gt=0)), (0.1, 0.8), "[min, max] m"),
+    "range": Field(Vec(2, Number(gt=0, le="10 km")), (0.1, 0.8), "[min, max] m"),
     "output": Field(Str(("distance", "voltage")), "distance", "what `ranges` is computed from"),
     "curve": Field(IR_CURVE, {"k": 0.2171, "d0": 0.0, "v0": 0.1286},
                    "Sharp calibration (default ~GP2Y0A21: 2.3 V at 0.1 m, 0.4 V at 0.8 m)"),
     "adc_bits": Field(Number(integer=True, ge=1, le=24), 10, "ADC resolution (voltage output)"),
-    "vref": Field(Number(gt=0), 5.0, "[V] ADC reference"),
-    "resolution": Field(Number(ge=0), 0.0, "[m] distance quantum (distance output; 0: none)"),
-    "servo_deg": Field(Number(), 0.0, "initial servo angle, added to the mount heading"),
-    "servo_limits_deg": Field(Vec(2), (-90.0, 90.0), "[min, max] servo angle"),
+    "vref": Field(Number(gt=0, le=1e6), 5.0, "[V] ADC reference"),
+    "resolution": Field(Number(ge=0, le="100 m"), 0.0, "[m] distance quantum (distance output; 0: none)"),
+    "servo_deg": Field(angle_deg(), 0.0, "initial servo angle, added to the mount heading"),
+    "servo_limits_deg": Field(Vec(2, angle_deg()), (-90.0, 90.0), "[min, max] servo angle"),
     "noise": noise_field(),
 }, name="ir", check_extra=_check_ir)
 

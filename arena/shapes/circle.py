@@ -18,7 +18,7 @@ __all__ = ["Circle"]
 
 SCHEMA = Mapping({
     "center": Field(Vec(2), doc="[x, y] m"),
-    "radius": Field(Number(gt=0), doc="[m]"),
+    "radius": Field(Number(ge="1 mm", le="100 m"), doc="[m]"),
 }, name="circle")
 
 

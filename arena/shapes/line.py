@@ -43,8 +43,8 @@ def _check(out: dict, ctx: Ctx) -> None:
 
 
 SCHEMA = Mapping({
-    "points": Field(ListOf(Vec(2), min_len=2), doc="[[x, y], ...] m, the polyline's points in order"),
-    "thickness": Field(Number(gt=0), 0.1, "[m] the wall's width across the line"),
+    "points": Field(ListOf(Vec(2), min_len=2, max_len=10_000), doc="[[x, y], ...] m, the polyline's points in order"),
+    "thickness": Field(Number(ge="1 mm", le="100 m"), 0.1, "[m] the wall's width across the line"),
 }, name="line", check_extra=_check)
 
 

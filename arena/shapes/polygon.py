@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -14,15 +15,26 @@ from .base import Shape
 __all__ = ["Polygon"]
 
 
+#: [m] the thinnest polygon accepted (its narrowest width): thinner ones make the physics
+#: engine divide by nearly zero (it aborts the process), so they are refused at load
+MIN_WIDTH = 1e-3
+
+
 def _check(out: dict, ctx: Ctx) -> None:
     poly = ShapelyPolygon(out["points"])
     if not poly.is_valid or poly.area <= 0:
         raise ctx.error("polygon points must describe a simple polygon with positive area "
                         "(no self-intersections)")
+    box = poly.minimum_rotated_rectangle.exterior.coords
+    width = min(math.dist(box[0], box[1]), math.dist(box[1], box[2]))
+    if width < MIN_WIDTH or poly.area < MIN_WIDTH ** 2:
+        raise ctx.error(f"polygon is too thin: {width:.3g} m at its narrowest, "
+                        f"area {poly.area:.3g} m^2 (at least {MIN_WIDTH * 1e3:g} mm wide and "
+                        f"{MIN_WIDTH ** 2 * 1e6:g} mm^2)")
 
 
 SCHEMA = Mapping({
-    "points": Field(ListOf(Vec(2), min_len=3), doc="[[x, y], ...] m, in order around the polygon"),
+    "points": Field(ListOf(Vec(2), min_len=3, max_len=10_000), doc="[[x, y], ...] m, in order around the polygon"),
 }, name="polygon", check_extra=_check)
 
 

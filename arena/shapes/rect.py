@@ -11,7 +11,7 @@ from shapely.geometry import Polygon as ShapelyPolygon
 from shapely.geometry import box
 
 from ..config.registry import SHAPES
-from ..config.schema import Field, Mapping, Number, Vec
+from ..config.schema import Field, Mapping, Number, Vec, angle_deg
 from .base import Shape
 from .polygon import Polygon
 
@@ -19,8 +19,8 @@ __all__ = ["Rect"]
 
 SCHEMA = Mapping({
     "center": Field(Vec(2), doc="[x, y] m"),
-    "size": Field(Vec(2, Number(gt=0)), doc="[w, h] m"),
-    "heading_deg": Field(Number(), 0.0, "[deg] rotation about the centre"),
+    "size": Field(Vec(2, Number(ge="1 mm", le="1 km")), doc="[w, h] m"),
+    "heading_deg": Field(angle_deg(), 0.0, "[deg] rotation about the centre"),
 }, name="rect")
 
 

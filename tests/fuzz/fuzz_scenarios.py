@@ -10,7 +10,11 @@ writes every case's outcome to ``OUT/results.jsonl``. The same ``--seed`` gives 
 cases: ``--case N --keep`` writes case N again, runs it and keeps its directory.
 
 Usage: ``python tests/fuzz/fuzz_scenarios.py [--cases 10000] [--jobs 2] [--seed 1] [--timeout 10]
-[--kinds k1,k2] [--out out/fuzz] [--case N] [--keep]``
+[--kinds k1,k2] [--out out/fuzz] [--case N] [--keep] [--recheck OUT/results.jsonl]``
+
+``--recheck`` runs the failed cases of an earlier run again, one at a time, and prints each
+one's wall-clock and CPU seconds: on a loaded machine a case that waited for the processor
+past the limit tells itself apart from one that computes (or blocks) forever.
 """
 
 from __future__ import annotations
@@ -27,6 +31,7 @@ import signal
 import sys
 import time
 from pathlib import Path
+from typing import Iterable
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # tests/, for the fuzz package
 
@@ -36,12 +41,23 @@ MEMORY_LIMIT = 2 * 2 ** 30      # [bytes] of address space a case may add to thi
 
 
 def _warm_up() -> None:
-    """Import what the cases use, once, before forking (a forked child starts warm)."""
+    """Import what the cases use, once, before forking (a forked child starts warm), and run
+    every shipped scenario a few steps: that compiles the ray caster's numba kernels here,
+    once, instead of in each child (on a loaded machine a compile alone can outlast a case's
+    time limit)."""
     import importlib
 
-    import arena  # noqa: F401
+    import arena
     for module in sorted((REPO / "controllers").glob("*.py")):
         importlib.import_module(f"arena.controllers.{module.stem}")   # as the scenarios name them
+    from fuzz.mutate import SOURCES
+    for source in SOURCES:
+        try:
+            sim = arena.load(REPO / source)
+            for _ in range(3):
+                sim.step()
+        except Exception:  # noqa: BLE001 - a warm-up only
+            pass
 
 
 def _vm_size() -> int:
@@ -70,9 +86,10 @@ def _child(seed: int, index: int, kinds: tuple[str, ...], dest: Path, shared: Pa
         hang = open(dest / "hang.txt", "w")
         (dest / "started").touch()      # the clock starts now: writing a huge case is not the case's time
         faulthandler.dump_traceback_later(timeout, exit=True, file=hang)
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         result = run_case(path, case)
         result["seconds"] = round(time.perf_counter() - start, 3)
+        result["cpu"] = round(time.process_time() - cpu, 3)     # on a loaded machine, far below seconds
         faulthandler.cancel_dump_traceback_later()
         (dest / "result.json").write_text(json.dumps(result))
     except BaseException:  # noqa: BLE001 - a failure of the harness itself
@@ -115,7 +132,7 @@ def _collect(pid: int, status: int, index: int, dest: Path, started: float, time
             "seconds": elapsed}
 
 
-def run(cases: range, seed: int, kinds: tuple[str, ...], jobs: int, timeout: float, out: Path,
+def run(cases: Iterable[int], seed: int, kinds: tuple[str, ...], jobs: int, timeout: float, out: Path,
         keep: bool = False, quiet: bool = False) -> list[dict]:
     """Run the cases ``cases`` of fuzz run ``seed``; return their rows (also in ``out/results.jsonl``)."""
     _warm_up()
@@ -143,6 +160,8 @@ def run(cases: range, seed: int, kinds: tuple[str, ...], jobs: int, timeout: flo
                 if pid == 0:  # pragma: no cover - the child
                     _child(seed, index, kinds, dest, shared, timeout)
                 running[pid] = (index, dest, time.monotonic())
+            if not running:       # the last case was collected and none is left to start
+                continue
             pid, status = os.waitpid(-1, os.WNOHANG)
             if pid == 0:
                 now = time.monotonic()
@@ -216,12 +235,25 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", default="out/fuzz")
     parser.add_argument("--case", type=int, default=None, help="run this one case and keep its directory")
     parser.add_argument("--keep", action="store_true", help="keep every case's directory")
+    parser.add_argument("--recheck", default=None, metavar="RESULTS",
+                        help="run again, one at a time, the failed cases of this results.jsonl (with --timeout) "
+                             "and print each one's outcome, wall-clock and CPU seconds")
     args = parser.parse_args(argv)
     kinds = tuple(args.kinds.split(",")) if args.kinds else KINDS
     unknown = set(kinds) - set(KINDS)
     if unknown:
         parser.error(f"unknown kinds: {', '.join(sorted(unknown))}")
     out = Path(args.out).resolve()
+    if args.recheck is not None:
+        old = {r["index"]: r for r in map(json.loads, Path(args.recheck).read_text().splitlines())}
+        failed = sorted(i for i, r in old.items() if r["outcome"] not in GOOD)
+        rows = run(failed, args.seed, kinds, 1, args.timeout, out, quiet=True)
+        for r in rows:
+            before = old[r["index"]]
+            print(f"case {r['index']:5d} {r['kind']:18s} {before['outcome']:>11s} -> {r['outcome']:11s} "
+                  f"wall {r.get('seconds', 0):7.1f} s  cpu {r.get('cpu', float('nan')):6.1f} s  {r['source']}: "
+                  f"{r['detail']}")
+        return 0 if all(r["outcome"] in GOOD for r in rows) else 1
     if args.case is not None:
         rows = run(range(args.case, args.case + 1), args.seed, kinds, 1, args.timeout, out, keep=True, quiet=True)
         print(json.dumps(rows[0], indent=1))
