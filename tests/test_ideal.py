@@ -129,11 +129,13 @@ def test_ideal_mecanum_follows_eq_5_5_step_for_step(coefs, q0) -> None:
 
 
 @settings(max_examples=12, deadline=None)
-@given(speed=COEF, steer=st.tuples(st.floats(-0.5, 0.5), st.floats(-0.3, 0.3), st.floats(-0.2, 0.2)),
+@given(speed=COEF, steer=st.tuples(st.floats(-0.4, 0.4), st.floats(-0.1, 0.1), st.floats(-0.2, 0.2)),
        q0=st.floats(-math.pi, math.pi))
 def test_ideal_ackermann_is_the_cars_kinematics_with_its_steering_at_once(speed, steer, q0) -> None:
     """§5.4.4 with the rear axle driven: v = r φ̇, θ̇ = v tan θS / L2 (the book's simple steer
-    with the front wheel's speed v / cos θS); ideal: the steering takes its target at once."""
+    with the front wheel's speed v / cos θS); ideal: the steering takes its target at once.
+    The steering profile stays within max_steer_deg over the 3 s (|θS| <= 0.9 rad < 60 deg):
+    the position limit still acts on ideal kinematics."""
     r, L2, dt, steps = 0.05, 0.4, 0.01, 300
     w, s = profile(*speed), profile(*steer)
 

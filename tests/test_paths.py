@@ -268,7 +268,9 @@ def test_script_commands_integrate_to_the_exact_durations(steps, period):
         assert a == pytest.approx(d * w, abs=1e-9) and m == pytest.approx(d, abs=1e-9)
     ends = np.cumsum([d for d, _ in steps])
     for i, (end, k_end) in enumerate(zip(ends, script.k_ends)):
-        short = sum(1 for d, _ in steps[:i + 1] if d < period / 2)     # each step has >= 1 control step
+        # each step has >= 1 control step: one shorter than a period can end at the same
+        # nearest step as the one before it and is pushed one period on
+        short = sum(1 for d, _ in steps[:i + 1] if d < period)
         assert abs(k_end * period - end) <= period / 2 + short * period + 1e-9
 
 
