@@ -149,6 +149,7 @@ class BoundarySense:
         self.touching = False      # the bump ring is pressed now
         self.contact: tuple[tuple[float, float], tuple[float, float]] | None = None
         self.has_range = False
+        self._scan: Any = None
 
     # sensing --------------------------------------------------------------------------------
     def add_touch(self, point: tuple[float, float]) -> None:
@@ -162,8 +163,13 @@ class BoundarySense:
         self._all = None
 
     def update(self, position: tuple[float, float], heading: float, bump: Any = None,
-               scan: Any = None, scan_mount: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> None:
-        """Take this step's readings: the bump ring's contact and the lidar scan."""
+               scan: Any = None, scan_mount: tuple[float, float, float] = (0.0, 0.0, 0.0),
+               scan_pose: tuple[float, float, float] | None = None) -> None:
+        """Take this step's readings: the bump ring's contact and the lidar scan.
+
+        ``scan_pose``: the robot's (x, y, heading) when the scan was taken (a scan comes at
+        the lidar's rate, and a robot turning fast has turned since); default: now. A scan
+        already taken in is not taken in again."""
         px, py = position
         if len(self._touch):
             t = self._touch
@@ -187,13 +193,15 @@ class BoundarySense:
                 if p and (seen is None or abs(math.remainder(heading + a - seen, 2 * math.pi)) > half + 0.1):
                     self.add_touch((px + self.radius * math.cos(heading + a),
                                     py + self.radius * math.sin(heading + a)))
-        if scan is not None:
+        if scan is not None and scan is not self._scan:
+            self._scan = scan
             self.has_range = True
             r = np.asarray(scan.ranges, dtype=float)
             mx, my, mth = scan_mount
-            c, s = math.cos(heading), math.sin(heading)
-            ox, oy = px + c * mx - s * my, py + s * mx + c * my
-            ang = heading + mth + scan.angle_min + scan.angle_increment * np.arange(len(r))
+            sx, sy, sh = scan_pose if scan_pose is not None else (px, py, heading)
+            c, s = math.cos(sh), math.sin(sh)
+            ox, oy = sx + c * mx - s * my, sy + s * mx + c * my
+            ang = sh + mth + scan.angle_min + scan.angle_increment * np.arange(len(r))
             ok = np.isfinite(r) & (r <= self.range_look)
             self._range = np.c_[ox + r[ok] * np.cos(ang[ok]), oy + r[ok] * np.sin(ang[ok])]
             self._all = None

@@ -170,6 +170,8 @@ class NavController(arena.Controller):
         self._sense_scan: str | None = None
         self._scan_mount = (0.0, 0.0, 0.0)
         self._contacts: np.ndarray | None = None
+        self._last_scan: Any = None
+        self.scan_pose: tuple[float, float, float] | None = None
         bump = next((n for n, spec in robot.sensors.items() if spec["type"] == "bump_ring"), None)
         if bump is not None:   # every controller of a robot with a bump ring is guarded by it
             self.use_sense(bump)
@@ -193,9 +195,13 @@ class NavController(arena.Controller):
         pose = Pose(*obs[self.pose_name])
         self.now = obs.t
         if self.sense is not None:
+            scan = obs[self._sense_scan] if self._sense_scan else None
+            if scan is not None and scan is not self._last_scan:
+                # a new scan, taken since the last step: where the robot stood for it
+                self._last_scan, self.scan_pose = scan, (pose.x, pose.y, pose.theta)
             self.sense.update((pose.x, pose.y), pose.theta,
                               obs[self._sense_bump] if self._sense_bump else None,
-                              obs[self._sense_scan] if self._sense_scan else None, self._scan_mount)
+                              scan, self._scan_mount, scan_pose=self.scan_pose)
             self._contacts = self.sense.contact_normals((pose.x, pose.y))
         return self.navigate(obs, pose)
 

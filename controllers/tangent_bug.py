@@ -9,29 +9,42 @@ O_1 ... O_n (the near end of each jump).
 the robot radius + ``margin`` of the segment x → T), move to the goal (n = T); otherwise
 move towards the O_i minimising the heuristic d(x, O_i) + d(O_i, q_goal) (aiming
 ``margin`` + R_robot beside it so the robot clears the corner). The chosen O_i are
-recorded as ``discontinuity`` events. When the heuristic stops decreasing (it rises
-``epsilon`` above its best value) the robot switches to *boundary following*, in the
+recorded as ``discontinuity`` events (the chosen O_i is kept, rounded the same way, unless
+another is better by ``epsilon``: the two corners of a wall's end have nearly equal
+heuristics). When the heuristic stops decreasing (it rises ``epsilon`` above its best value,
+or two metres go by without lowering it) the robot switches to *boundary following*, in the
 direction it was turning round the obstacle.
 
-*Boundary following*: keep ``follow_distance`` from the nearest range point (§4.4.2:
-the travel direction is orthogonal to the direction of the nearest point), updating
-d_followed (the least distance to the goal reached while following) and d_reach (the
-least distance to the goal of a free point in view that the robot can drive to). Leave when
-d_reach < d_followed − ``epsilon``, and (``leave_to: reach``, the default, as in Choset et
-al.) head for the point that achieves d_reach before resuming motion to goal, so that the
-progress made is kept; ``leave_to: heuristic`` resumes the heuristic motion to goal at once,
-as the book's algorithm box reads, and can cycle (worlds/nav/tangent_cycle.yaml, Fig.
-4.39). A full cycle round the obstacle (back at the point
-where following began) means the goal is unreachable: ``Done("unreachable")``. Starting
-boundary following again where it started before (the cycle of Fig. 4.39) is reported
-as ``Done("gave_up")``.
+*Boundary following*: the shared follower (:mod:`controllers._boundary`) on the range
+points keeps ``follow_distance`` from the boundary (§4.4.2: the travel direction is
+orthogonal to the direction of the nearest point; a passage narrower than twice that is
+followed down its middle), updating d_followed (the least distance to the goal reached
+while following) and d_reach (the least distance to the goal of a free point in view that
+the robot can drive to). Leave when d_reach < d_followed − ``epsilon``, and (``leave_to:
+reach``, the default, as in Choset et al.) head for the point that achieves d_reach before
+resuming motion to goal, so that the progress made is kept; ``leave_to: heuristic`` resumes
+the heuristic motion to goal at once, as the book's algorithm box reads, and can cycle
+(worlds/nav/tangent_cycle.yaml, Fig. 4.39). A full cycle round the obstacle (back where
+following began after a closed loop: the boundary tangent turned a full turn) means the
+goal is unreachable: ``Done("unreachable")``.
+
+Cycles: starting boundary following again where it started before (the cycle of Fig.
+4.39) ends the run with ``Done("gave_up")`` for ``leave_to: heuristic``. With ``reach`` the
+robot goes round the other way the second time (a ``cycle`` event); the third time it
+follows Bug 1's rule (a ``fallback`` event): round the whole boundary, then to the point
+closest to the goal, where it leaves, or (the goal direction entering the obstacle there)
+reports ``unreachable``; a fourth start there is ``gave_up``. The lidar's points are placed
+from where the robot stood when the scan was taken (it may have turned since); single and
+double dropouts between agreeing beams are filled; the bump ring, if any, guards every
+command; and the robot backs off when it makes no progress (``max_stalls``, then
+``gave_up``).
 
 Sensing: a lidar (type ``lidar``), the robot's pose and the goal.
 
 Params: ``speed`` [m/s] (0.3), ``range`` [m] (R, default the lidar's range_max),
 ``delta`` [m] (0.4), ``margin`` [m] (0.12), ``follow_distance`` [m] (R_robot + 0.1),
-``epsilon`` [m] (0.1), ``leave_to`` (``"reach"`` | ``"heuristic"``), ``max_time`` [s]
-(600, then ``Done("gave_up")``), ``lidar_sensor``, ``pose_sensor``, ``goal``.
+``epsilon`` [m] (0.1), ``leave_to`` (``"reach"`` | ``"heuristic"``), ``max_stalls`` (40),
+``max_time`` [s] (600, then ``Done("gave_up")``), ``lidar_sensor``, ``pose_sensor``, ``goal``.
 
 >>> discontinuities(np.array([2.0, 2.0, np.inf, np.inf, 1.0, 1.05]), delta=0.4, wrap=False)
 [(1, 1), (4, -1)]
@@ -81,17 +94,6 @@ def _fill_dropouts(ranges: np.ndarray, delta: float, wrap: bool) -> np.ndarray:
         for k in np.nonzero(ok)[0].tolist():
             for j in range(gap):
                 r[(k + j) % n] = 0.5 * (before[k] + after[k])
-    return r
-    for gap in (1, 2):
-        for k in np.nonzero(bad)[0].tolist():
-            a, b = k - 1, k + gap
-            if not wrap and (a < 0 or b >= n):
-                continue
-            a, b = a % n, b % n
-            if all(bad[(k + j) % n] for j in range(gap)) and np.isfinite(r[a]) and np.isfinite(r[b]) \
-                    and abs(r[a] - r[b]) < delta:
-                for j in range(gap):
-                    r[(k + j) % n] = 0.5 * (r[a] + r[b])
     return r
 
 
@@ -152,23 +154,28 @@ class TangentBug(NavController):
                                          sense=self.sense)
         self.mode = "motion_to_goal"
         self.h_best = math.inf
+        self.improved_at = 0.0
         self.follow_starts: list[tuple[tuple[float, float], float, int]] = []
         self.chosen: tuple[float, float] | None = None
         self.heading_side: int | None = None
         self.odometer = 0.0
         self.rise_from: float | None = None
         self.leave_target: tuple[float, float] | None = None
+        self.exhaustive: dict | None = None
         self._last_pos: tuple[float, float] | None = None
         self._started = False
 
     # sensing --------------------------------------------------------------------------------
     def _points(self, scan: Any, pose: Pose) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Ranges (inf beyond R), world beam angles and hit points, from where the robot
+        stood when the scan was taken."""
         ranges = _fill_dropouts(np.asarray(scan.ranges, dtype=float), self.delta, self.wrap)
         ranges = np.where(ranges < self.R, ranges, np.inf)
-        ang = pose.theta + scan.angle_min + scan.angle_increment * np.arange(len(ranges))
+        x, y, theta = self.scan_pose if self.scan_pose is not None else (pose.x, pose.y, pose.theta)
+        ang = theta + scan.angle_min + scan.angle_increment * np.arange(len(ranges))
         finite = np.isfinite(ranges)
-        pts = np.c_[pose.x + np.where(finite, ranges, 0) * np.cos(ang),
-                    pose.y + np.where(finite, ranges, 0) * np.sin(ang)]
+        pts = np.c_[x + np.where(finite, ranges, 0) * np.cos(ang),
+                    y + np.where(finite, ranges, 0) * np.sin(ang)]
         return ranges, ang, pts
 
     def _free_length(self, pose: Pose, pts: np.ndarray, finite: np.ndarray, heading: float,
@@ -217,6 +224,7 @@ class TangentBug(NavController):
             self.leave_target = None
         if free >= reach - 1e-9:
             self.h_best = min(self.h_best, d_goal)
+            self.improved_at = self.odometer
             self.chosen = None
             return self.toward_point(self.goal, pose) if d_goal < 1.0 else self.toward(g_head, pose)
         if self.odometer > 0.3 and self._blocked(ranges, ang, pose.theta):
@@ -231,10 +239,14 @@ class TangentBug(NavController):
             return self._switch(pose, pts, finite, g_head)
         best = min(cands)
         if self.chosen is not None:
-            # hysteresis: keep the O_i we head for unless another is clearly better
-            near = [c for c in cands if math.dist(pts[c[1]], self.chosen) < 1.0]
-            if near and min(near)[0] < best[0] + self.epsilon:
-                best = min(near)
+            # hysteresis: keep the O_i we head for (the candidate nearest it: the same corner
+            # seen again) unless another is clearly better; two corners of one wall end can
+            # have nearly equal heuristics, and flipping between them stalls the robot
+            kept = [c for c in cands if c[2] == self.heading_side]    # rounding it the same way
+            if kept:
+                same = min(kept, key=lambda c: math.dist(pts[c[1]], self.chosen))
+                if math.dist(pts[same[1]], self.chosen) < 0.3 and same[0] < best[0] + self.epsilon:
+                    best = same
         h, k, side = best
         if h > self.h_best + self.epsilon:
             # the heuristic rises: switch once it has kept rising over a short stretch
@@ -245,6 +257,11 @@ class TangentBug(NavController):
                 return self._switch(pose, pts, finite, g_head)
         else:
             self.rise_from = None
+        if h < self.h_best - 0.05:
+            self.improved_at = self.odometer
+        elif self.odometer - self.improved_at > 2.0:
+            # two metres without lowering the heuristic: it "can no longer decrease" (§4.3.4)
+            return self._switch(pose, pts, finite, g_head)
         self.h_best = min(self.h_best, h)
         o = pts[k]
         rho = max(ranges[k], 1e-6)
@@ -271,9 +288,10 @@ class TangentBug(NavController):
     def _switch(self, pose, pts, finite, g_head, motion: float | None = None):
         p = (pose.x, pose.y)
         before = [side for q, odo, side in self.follow_starts if math.dist(p, q) < 0.5 and self.odometer - odo > 3.0]
-        if before and (self.leave_to == "heuristic" or len(before) > 1):
+        if before and (self.leave_to == "heuristic" or len(before) > 2):
             return arena.Done("gave_up", "TangentBug: boundary following began here before (a cycle)")
         self.follow_start = p
+        self._anchor = None
         self.away = False
         self.arc = 0.0
         self.last = p
@@ -290,19 +308,48 @@ class TangentBug(NavController):
             self.side = 1 if cross > 0 else -1      # +1: obstacle on the left
         else:
             self.side = -1
-        if before:
+        self.exhaustive = None
+        if len(before) == 1:
             # a cycle (Fig. 4.39): the way round taken from here led back here: the other way
             self.side = -before[0]
             self.event("cycle", x=round(p[0], 4), y=round(p[1], 4))
+        elif len(before) == 2:
+            # both ways round led back here: go round the whole boundary, as Bug 1 does, and
+            # leave where it comes closest to the goal (or prove the goal unreachable there)
+            self.exhaustive = {"phase": "round", "best": p, "best_d": self.goal_distance(pose), "min": math.inf}
+            self.event("fallback", rule="bug1", x=round(p[0], 4), y=round(p[1], 4))
         self.follow_starts.append((p, self.odometer, self.side))
         self.mode = "boundary_following"
         self.rise_from = None
         near = self.sense.nearest(p)
         self.follower.side = self.side
         self.follower.start(None, near[1] if near is not None else (-math.cos(g_head), -math.sin(g_head)))
-        self._loop_turn0 = 0.0
         self.event("mode", mode="boundary_following", x=round(p[0], 4), y=round(p[1], 4))
         return arena.Twist(0.0, 0.0)
+
+    def _exhaustive(self, pose: Pose, ex: dict, d_goal: float, g_head: float) -> Any:
+        """Bug 1's rule on the boundary (after two cycles): record the point closest to the
+        goal while going round, then leave there, or report the goal unreachable."""
+        p = (pose.x, pose.y)
+        if ex["phase"] == "round":
+            if d_goal < ex["best_d"]:
+                ex["best"], ex["best_d"] = p, d_goal
+            return None
+        passed = ex["min"] <= ex["best_d"] + 0.3 and d_goal > ex["min"] + 0.005
+        ex["min"] = min(ex["min"], d_goal)
+        if d_goal > ex["best_d"] + 0.02 and not passed:
+            return None
+        near = self.sense.nearest(p)
+        if near is not None and near[1][0] * math.cos(g_head) + near[1][1] * math.sin(g_head) < -0.05:
+            return arena.Done("unreachable", "TangentBug: round the whole boundary, the goal direction at its "
+                                             "point closest to the goal enters the obstacle")
+        self.exhaustive = None
+        self.mode = "motion_to_goal"
+        self.h_best = math.inf
+        self.leave_target = None
+        self.event("leave_point", x=round(p[0], 4), y=round(p[1], 4))
+        self.event("mode", mode="motion_to_goal", x=round(p[0], 4), y=round(p[1], 4))
+        return self.toward(g_head, pose)
 
     def _followed_run(self, ranges: np.ndarray) -> np.ndarray:
         """Beam indices of the followed obstacle: the nearest beam and its neighbours
@@ -341,8 +388,13 @@ class TangentBug(NavController):
             self.d_followed = min(self.d_followed,
                                   float(np.min(np.hypot(pts[run, 0] - self.goal[0], pts[run, 1] - self.goal[1]))))
         d_reach, reach_point = self._d_reach(pose, ranges, ang)
+        ex = self.exhaustive
+        if ex is not None:
+            done = self._exhaustive(pose, ex, d_goal, g_head)
+            if done is not None:
+                return done
         # follow for a little way before judging, so the two modes cannot chatter
-        if self.arc > 0.3 and d_reach < self.d_followed - self.epsilon:
+        elif self.arc > 0.3 and d_reach < self.d_followed - self.epsilon:
             self.mode = "motion_to_goal"
             self.h_best = math.inf
             # head for the point that achieves d_reach first: it is closer to the goal than
@@ -355,12 +407,21 @@ class TangentBug(NavController):
         if self.follower.stalls > self.max_stalls:
             return arena.Done("gave_up", f"TangentBug: stuck {self.follower.stalls} times near "
                                          f"({p[0]:.2f}, {p[1]:.2f})")
-        d_start = math.dist(p, self.follow_start)
+        if self._anchor is None and self.arc >= 0.5:
+            # the loop closes where the robot passes again on the followed curve: anchor it
+            # once the robot has settled on the curve (not where it left motion to goal)
+            self._anchor = (p, self.follower.turning)
+        d_start = math.dist(p, self._anchor[0]) if self._anchor is not None else 0.0
         if d_start > 1.0:
             self.away = True
-        elif self.away and d_start < 0.4 and abs(self.follower.turning) > 1.5 * math.pi:
+        elif self.away and d_start < 0.4 and abs(self.follower.turning - self._anchor[1]) > 1.5 * math.pi:
             # a closed loop (the boundary tangent turned a full turn): §4.3.4's full cycle
-            return arena.Done("unreachable", "TangentBug: a full cycle round the obstacle")
+            if ex is None:
+                return arena.Done("unreachable", "TangentBug: a full cycle round the obstacle")
+            if ex["phase"] == "round":
+                ex["phase"] = "to_best"
+                self.away = False
+                self._anchor = (p, self.follower.turning)
         heading = math.atan2(direction[1], direction[0])
         if self.follower.recovering:
             return self.toward(heading, pose, speed=0.5 * self.speed, reverse=True)

@@ -67,16 +67,16 @@ def inflated_grid(grid: OccupancyGrid, radius: float) -> OccupancyGrid:
 
 
 def plan_on_grid(grid: OccupancyGrid, start: tuple[float, float], goal: tuple[float, float],
-                 radius: float) -> list[tuple[float, float]]:
+                 radius: float, backend: str = "auto") -> list[tuple[float, float]]:
     """World-frame wave-front path from ``start`` to ``goal`` for a disk of ``radius``;
-    [] when the goal is not connected to the start."""
+    [] when the goal is not connected to the start. ``backend``: :func:`wave_fill`'s."""
     inflated = inflated_grid(grid, radius)
     g, s = inflated.cell_of(*goal), inflated.cell_of(*start)
     if not (inflated.in_bounds(*g) and inflated.in_bounds(*s)):
         return []
     cells = inflated.cells.copy()
     cells[s] = False   # the robot's own cell: it stands there, whatever the rounding says
-    dist = wave_fill(cells, g, stop=s)
+    dist = wave_fill(cells, g, stop=s, backend=backend)
     return [inflated.center_of(iy, ix) for iy, ix in descend(dist, s)]
 
 
