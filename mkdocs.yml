@@ -60,6 +60,7 @@ nav:
       - Drive systems: guide/drives.md
       - Sensors: guide/sensors.md
       - Navigation controllers: guide/navigation.md
+      - Navigation robustness: nav_robustness.md
       - Batch experiments: guide/batch.md
       - Live view and rendering: guide/view.md
       - Games: guide/games.md

@@ -9,8 +9,10 @@
 #     tangent bug's paths are the shortest on average, Bug 1's the longest.
 # The worlds' robot has a bump ring and a pose sensor; tangent bug needs a range sensor, so it
 # drives the same robot with a 360-beam lidar of range 5 m (robots/nav_lidar.yaml).
-# The sensors have no noise, so every seed gives the same run: 3 seeds show that (intervals of
-# width 0); add sensor noise to the robot models to make seeds matter.
+# The sensors have no noise, so every seed gives the same run: the report marks those rows
+# "identical" and gives them no interval. A randomize: section (starts, goals, obstacle jitter
+# or sensor noise drawn per seed) makes seeds matter; it is left out here because it would
+# move the combs whose §4.4 result this comparison reproduces.
 # Run:     arena batch worlds/experiments/bug_comparison.yaml --out out/bug_comparison
 #          (435 runs; about 2 minutes on 2 cores; the batch writes its report when it finishes)
 # Publish: arena report out/bug_comparison --to docs/bug_comparison   (report.md, plots, summary.csv)

@@ -10,6 +10,12 @@
   0.05 m/pixel); start and goal in different cells.
 - ``enclosed``: the goal inside a closed room of four overlapping rectangles (Fig. 4.9),
   among a few convex obstacles: unreachable.
+- ``maze_poly``: the ``maze`` of the same seed given as polygons (:func:`as_polygons`: each
+  run of occupied pixels a rectangle, overlapping its neighbours), so a controller's result
+  on a bitmap can be set against the same world's.
+
+Not benchmark families by default: ``mixed`` (a field of boxes, circles and triangles, a
+user's first world).
 
 A :class:`NavWorld` holds the obstacles (scenario ``obstacles:`` entries) or the maze
 bitmap, the start pose and the goal. ``scenario(world, model, controller)`` writes it as
@@ -36,6 +42,8 @@ from typing import Any
 import numpy as np
 
 FAMILIES = ("convex", "acute", "rooms", "maze", "enclosed")
+#: every family make_world knows (the benchmark's default set adds maze_poly and mixed)
+ALL_FAMILIES = FAMILIES + ("maze_poly", "mixed")
 
 
 @dataclass
@@ -381,13 +389,51 @@ def mixed(seed: int, n: int = 7) -> NavWorld:
     return NavWorld("mixed", seed, size, start, goal, specs)
 
 
-_MAKERS = {"convex": convex, "acute": acute, "rooms": rooms, "maze": maze, "enclosed": enclosed, "mixed": mixed}
+def as_polygons(world: NavWorld) -> NavWorld:
+    """The same bitmap world with its occupied pixels as rectangles: each run of a pixel row,
+    merged with the same run in the rows above it (exactly the occupied cells, no more).
+
+    >>> w = make_world("maze", 2)
+    >>> p = as_polygons(w)
+    >>> p.bitmap is None and len(p.obstacles) > 10, round(obstacle_geometry(p).area, 6) == round(obstacle_geometry(w).area, 6)
+    (True, True)
+    """
+    res = world.resolution
+    occ = world.bitmap[::-1]                    # row 0 at the bottom
+    open_runs: dict[tuple[int, int], int] = {}  # (x0, x1) -> first row
+    rects = []
+
+    def close(x0: int, x1: int, y0: int, y1: int) -> None:
+        rects.append({"type": "rect", "center": [float((x0 + x1) / 2 * res), float((y0 + y1) / 2 * res)],
+                      "size": [float((x1 - x0) * res), float((y1 - y0) * res)]})
+
+    for iy in range(occ.shape[0] + 1):
+        runs = set()
+        if iy < occ.shape[0]:
+            row = np.concatenate(([0], occ[iy].astype(np.int8), [0]))
+            edges = np.flatnonzero(np.diff(row))
+            runs = {(int(x0), int(x1)) for x0, x1 in zip(edges[::2], edges[1::2])}
+        for run in [r for r in open_runs if r not in runs]:
+            close(run[0], run[1], open_runs.pop(run), iy)
+        for run in runs:
+            open_runs.setdefault(run, iy)
+    return NavWorld(world.family, world.seed, world.size, world.start, world.goal, rects)
+
+
+def maze_poly(seed: int) -> NavWorld:
+    """The ``maze`` of ``seed`` as polygons (:func:`as_polygons`)."""
+    w = as_polygons(maze(seed))
+    return NavWorld("maze_poly", seed, w.size, w.start, w.goal, w.obstacles)
+
+
+_MAKERS = {"convex": convex, "acute": acute, "rooms": rooms, "maze": maze, "enclosed": enclosed,
+           "maze_poly": maze_poly, "mixed": mixed}
 
 
 def make_world(family: str, seed: int) -> NavWorld:
-    """World ``seed`` of ``family`` (one of :data:`FAMILIES`, or ``mixed``)."""
+    """World ``seed`` of ``family`` (one of :data:`ALL_FAMILIES`)."""
     if family not in _MAKERS:
-        raise ValueError(f"unknown world family {family!r}; expected one of {', '.join(FAMILIES)}")
+        raise ValueError(f"unknown world family {family!r}; expected one of {', '.join(ALL_FAMILIES)}")
     return _MAKERS[family](int(seed))
 
 
