@@ -430,3 +430,28 @@ def test_the_command_line_prints_the_map_warning_in_one_line(tmp_path, capsys):
     assert main(["validate", str(tmp_path / "s.yaml")]) == 0
     err = capsys.readouterr().err
     assert err.startswith("arena: warning: ") and "ignored map key map_type" in err and len(err.splitlines()) == 1
+
+
+@settings(max_examples=300, deadline=None)
+@given(c=st.tuples(st.floats(-1e4, 1e4), st.floats(-1e4, 1e4)), size=st.tuples(st.floats(1e-3, 1e3), st.floats(1e-3, 1e3)),
+       heading=st.one_of(st.floats(-20, 20), st.sampled_from([0.0, math.pi / 2, math.pi, -math.pi / 2, 3 * math.pi])))
+def test_a_rects_corners_are_shapelys_to_the_last_bit(c, size, heading):
+    """Rect computes its corners itself (loading 10,000 boxes without two shapely geometries
+    each): the very floats of shapely's box turned by affinity.rotate, and one convex piece."""
+    from shapely import affinity
+    from shapely.geometry import box
+    cx, cy = c
+    w, h = size
+    ref = affinity.rotate(box(cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2), heading, origin=(cx, cy),
+                          use_radians=True)
+    rect = Rect(c, size, heading)
+    assert rect.points == tuple((float(x), float(y)) for x, y in ref.exterior.coords[:-1])
+    assert shapely.equals_exact(rect.geometry(), ref, tolerance=0.0)
+    # one convex piece, its corners; the generic test agrees except where its hull-area
+    # rounding calls a rectangle concave (needle-thin, or far from the origin: two triangles)
+    from arena.shapes import convex_pieces
+    assert rect.convex_parts() == [list(rect.points)]
+    pieces = convex_pieces(ref)
+    assert pieces == rect.convex_parts() or len(pieces) == 2
+    ring = np.asarray(ref.exterior.coords)
+    assert np.array_equal(rect.ray_segments(), np.hstack([ring[:-1], ring[1:]]))

@@ -63,7 +63,15 @@ class ShapeOf(Typed):
     ``shape`` (or is that shape, for ``body`` robot shapes, which must be convex)."""
 
     def __init__(self, extra: dict[str, Field], what: str, body: bool = False) -> None:
-        super().__init__(lambda: _shape_schemas(extra, body), what)
+        made: dict[str, Any] = {}
+
+        def schemas() -> dict[str, Mapping]:
+            # made again only when a shape is registered (10,000 obstacles ask 10,000 times)
+            key = tuple(map(id, SHAPES.schemas().values()))
+            if made.get("key") != key:
+                made["key"], made["schemas"] = key, _shape_schemas(extra, body)
+            return made["schemas"]
+        super().__init__(schemas, what)
         self.body = body
 
     def check(self, value: Any, ctx: Ctx) -> Any:

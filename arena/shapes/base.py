@@ -147,7 +147,12 @@ class Shape:
             if c[0] == 0.0 and c[1] == 0.0:
                 return [pymunk.Circle(body, c[2])]
             return [pymunk.Circle(body, c[2], offset=(c[0], c[1]))]
-        return [pymunk.Poly(body, piece, radius=0.0) for piece in convex_pieces(self._polygon)]
+        return [pymunk.Poly(body, piece, radius=0.0) for piece in self.convex_parts()]
+
+    def convex_parts(self) -> list[list[tuple[float, float]]]:
+        """The corners of the convex pieces of a polygonal shape (:func:`convex_pieces`; a
+        shape known to be convex may give its corners without the test)."""
+        return convex_pieces(self._polygon)
 
     def ray_segments(self) -> np.ndarray:
         """``(N, 4)`` boundary segments for ray casting (none for an exact circle)."""

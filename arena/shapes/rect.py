@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any, Callable
 
-from shapely import affinity
+import numpy as np
 from shapely.geometry import Polygon as ShapelyPolygon
-from shapely.geometry import box
 
 from ..config.registry import SHAPES
 from ..config.schema import Field, Mapping, Number, Vec, angle_deg
@@ -49,13 +49,28 @@ class Rect(Shape):
                 "heading_deg": math.degrees(self.heading)}
 
     def geometry(self, segments: int = 64) -> ShapelyPolygon:
-        (cx, cy), (w, h) = self.center, self.size
-        rect = box(cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2)
-        return affinity.rotate(rect, self.heading, origin=(cx, cy), use_radians=True)
+        return ShapelyPolygon(self.points)
 
-    @property
+    @cached_property
     def points(self) -> tuple[tuple[float, float], ...]:
-        return tuple((float(x), float(y)) for x, y in self._polygon.exterior.coords[:-1])
+        """The corners, counter-clockwise from (+w/2, -h/2) before the turn: the floats of
+        shapely's ``box`` turned by ``affinity.rotate`` about the centre, to the last bit (the
+        same arithmetic, without making two geometries per rectangle: a world of 10,000 boxes
+        loads that much faster)."""
+        (cx, cy), (w, h) = self.center, self.size
+        x0, y0, x1, y1 = cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2
+        c, s = math.cos(self.heading), math.sin(self.heading)
+        c = 0.0 if abs(c) < 2.5e-16 else c     # as affinity.rotate rounds them
+        s = 0.0 if abs(s) < 2.5e-16 else s
+        xoff, yoff = cx - cx * c + cy * s, cy - cx * s - cy * c
+        return tuple((c * x + -s * y + xoff, s * x + c * y + yoff) for x, y in ((x1, y0), (x1, y1), (x0, y1), (x0, y0)))
+
+    def convex_parts(self) -> list[list[tuple[float, float]]]:
+        return [list(self.points)]
+
+    def ray_segments(self) -> np.ndarray:
+        p = self.points
+        return np.array([(*p[0], *p[1]), (*p[1], *p[2]), (*p[2], *p[3]), (*p[3], *p[0])], dtype=np.float64)
 
     def centred(self) -> tuple[tuple[float, float], Polygon]:
         return Polygon(self.points).centred()
