@@ -57,6 +57,7 @@ nav:
       - Gymnasium training: tutorials/gym.md
   - Guides:
       - Scenarios, worlds and robots: guide/scenarios.md
+      - World coordinates and maps: world.md
       - Drive systems: guide/drives.md
       - Sensors: guide/sensors.md
       - Navigation controllers: guide/navigation.md
