@@ -13,6 +13,8 @@ same 150 boxes and 100 disks rasterised at P x P pixels). For each, best of ``--
 - **bitmap**: ``map`` (the image read and thresholded), ``check``, ``build`` and ``total``
   (``arena.load``), ``occupancy()`` (the map's own grid), against ``decode`` (PIL decoding the
   image alone) and ``union`` (the old placement check's union of the map's rectangles).
+- ``total CPU``: the process's CPU time of the total, least of the repeats: on a shared
+  machine about what the load takes on an unloaded core.
 
 Targets (issue 16, this machine): 10,000 obstacles load in <= 2 s, a 4000² bitmap in
 <= 1.5 s, and its ``occupancy()`` returns in <= 0.1 s.
@@ -51,13 +53,21 @@ from arena.sim import Simulation  # noqa: E402
 from bench_scale import SIZE, MODEL, bitmap_image, obstacle_scenario  # noqa: E402
 
 
-def best(fn: Callable[[], Any], repeat: int) -> tuple[float, Any]:
-    """The shortest of ``repeat`` timed calls, and the last call's value."""
-    times, value = [], None
+CPU: dict[str, float] = {}   # the least CPU time of each timed step (see best)
+
+
+def best(fn: Callable[[], Any], repeat: int, name: str | None = None) -> tuple[float, Any]:
+    """The shortest of ``repeat`` timed calls, and the last call's value; the least process
+    CPU time is kept under ``name`` in :data:`CPU` (on a shared machine, CPU time is about
+    what an unloaded core would take: the wall clock also counts waiting for a core)."""
+    times, cpus, value = [], [], None
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         value = fn()
         times.append(time.perf_counter() - t0)
+        cpus.append(time.process_time() - c0)
+    if name:
+        CPU[name] = min(cpus)
     return min(times), value
 
 
@@ -87,9 +97,9 @@ def run_obstacles(count: int, kind: str, repeat: int) -> dict[str, Any]:
     place, _ = best(lambda: check_placement(replace(spec.world), spec.robots), repeat)
     union, _ = best(lambda: old_placement(spec), 1)
     build, _ = best(lambda: Simulation(spec), repeat)
-    total, _ = best(lambda: arena.load_text(text, file=file), repeat)
+    total, _ = best(lambda: arena.load_text(text, file=file), repeat, "total")
     return {"what": f"{count:,} {kind}s", "parse": parse, "read": read, "check": check, "place": place,
-            "union": union, "build": build, "total": total}
+            "union": union, "build": build, "total": total, "cpu": CPU["total"]}
 
 
 def run_bitmap(px: int, repeat: int) -> dict[str, Any]:
@@ -109,13 +119,13 @@ def run_bitmap(px: int, repeat: int) -> dict[str, Any]:
         check, spec = best(lambda: scenario_mod.load_scenario(path), repeat)
         union, _ = best(lambda: old_placement(spec), 1)
         build, sim = best(lambda: Simulation(spec), repeat)
-        total, sim = best(lambda: arena.load(path), repeat)
+        total, sim = best(lambda: arena.load(path), repeat, "total")
         t0 = time.perf_counter()
         grid = sim.world.occupancy()
         occupancy = time.perf_counter() - t0
         assert grid.cells.shape == (px, px)
     return {"what": f"{px}² bitmap", "decode": decode, "map": read_map, "check": check, "union": union,
-            "build": build, "total": total, "occupancy": occupancy}
+            "build": build, "total": total, "cpu": CPU["total"], "occupancy": occupancy}
 
 
 def main() -> None:
@@ -129,17 +139,17 @@ def main() -> None:
     rows = [run_obstacles(args.obstacles, kind, args.repeat) for kind in ("rect", "circle")]
     print(f"obstacles in a {SIZE:g} x {SIZE:g} m world, best of {args.repeat} [s]")
     print_table(("world", "CSafeLoader parse", "read", "check", "of it: place", "old union check", "build",
-                 "total", "total / parse", "union / place"),
+                 "total", "total CPU", "total / parse", "union / place"),
                 [(r["what"], f"{r['parse']:.2f}", f"{r['read']:.2f}", f"{r['check']:.2f}", f"{r['place']:.3f}",
-                  f"{r['union']:.2f}", f"{r['build']:.2f}", f"{r['total']:.2f}", f"{r['total'] / r['parse']:.1f}",
+                  f"{r['union']:.2f}", f"{r['build']:.2f}", f"{r['total']:.2f}", f"{r['cpu']:.2f}", f"{r['total'] / r['parse']:.1f}",
                   f"{r['union'] / max(r['place'], 1e-9):.0f}") for r in rows])
     print()
     b = run_bitmap(args.bitmap, args.repeat)
     print(f"a {SIZE:g} x {SIZE:g} m bitmap world, best of {args.repeat} [s]")
-    print_table(("world", "PIL decode", "map read", "check", "old union check", "build", "total", "occupancy()",
-                 "total / decode"),
+    print_table(("world", "PIL decode", "map read", "check", "old union check", "build", "total", "total CPU",
+                 "occupancy()", "total / decode"),
                 [(b["what"], f"{b['decode']:.2f}", f"{b['map']:.2f}", f"{b['check']:.2f}", f"{b['union']:.2f}",
-                  f"{b['build']:.2f}", f"{b['total']:.2f}", f"{b['occupancy'] * 1e3:.3f} ms",
+                  f"{b['build']:.2f}", f"{b['total']:.2f}", f"{b['cpu']:.2f}", f"{b['occupancy'] * 1e3:.3f} ms",
                   f"{b['total'] / b['decode']:.1f}")])
 
 
