@@ -59,7 +59,27 @@ def load_spec(scenario: str | Path | ScenarioSpec | dict, overrides: dict[str, A
     return load_scenario(scenario, overrides)
 
 
-class ArenaEnv(gymnasium.Env):
+class RgbRendering:
+    """``render()`` and ``close()`` of the Gymnasium and PettingZoo envs: an RGB frame of the
+    simulation (:func:`rgb_renderer`) when ``render_mode`` is ``"rgb_array"``, else ``None``."""
+
+    render_mode: str | None
+    render_size: tuple[int, int]
+    sim: Simulation
+    _renderer: Callable[[Simulation], np.ndarray] | None = None
+
+    def render(self):
+        if self.render_mode != "rgb_array":
+            return None
+        if self._renderer is None:
+            self._renderer = rgb_renderer(self.render_size)
+        return self._renderer(self.sim)
+
+    def close(self) -> None:
+        self._renderer = None
+
+
+class ArenaEnv(RgbRendering, gymnasium.Env):
     """One robot of a scenario as a Gymnasium agent.
 
     Args:
@@ -163,16 +183,6 @@ class ArenaEnv(gymnasium.Env):
         truncated = bool((game is not None and game.truncated) or (timed_out and not (game and game.over and not game.truncated)))
         terminated = bool(not truncated and ((game is not None and game.over) or not robot.running))
         return self._observe(sim), reward, terminated, truncated, self._info()
-
-    def render(self):
-        if self.render_mode != "rgb_array":
-            return None
-        if self._renderer is None:
-            self._renderer = rgb_renderer(self.render_size)
-        return self._renderer(self.sim)
-
-    def close(self) -> None:
-        self._renderer = None
 
 
 def rgb_renderer(size: tuple[int, int]) -> Callable[[Simulation], np.ndarray]:

@@ -40,7 +40,7 @@ from pettingzoo.utils.conversions import parallel_to_aec
 from .config.scenario import ScenarioSpec
 from .episodes import episode_spec
 from .errors import ConfigError
-from .gym import load_spec, rgb_renderer
+from .gym import RgbRendering, load_spec
 from .rewards import Reward, make_reward
 from .sim import Simulation
 from .spaces import RobotAction, RobotObservation
@@ -63,7 +63,7 @@ class _Agent:
         self.action_space: spaces.Space | None = None
 
 
-class ArenaParallelEnv(ParallelEnv):
+class ArenaParallelEnv(RgbRendering, ParallelEnv):
     """Robots of a scenario as PettingZoo agents, all stepping at once.
 
     Args:
@@ -247,16 +247,6 @@ class ArenaParallelEnv(ParallelEnv):
             infos[name] = self._info(agent)
         self.agents = [a for a in self.agents if not (terminated[a] or truncated[a])]
         return observations, rewards, terminated, truncated, infos
-
-    def render(self):
-        if self.render_mode != "rgb_array":
-            return None
-        if self._renderer is None:
-            self._renderer = rgb_renderer(self.render_size)
-        return self._renderer(self.sim)
-
-    def close(self) -> None:
-        self._renderer = None
 
     def state(self) -> np.ndarray:
         """Every robot's pose ``(x, y, θ)``, in scenario order: ``(n_robots, 3)``."""

@@ -216,13 +216,7 @@ class World:
         body = pymunk.Body(mass, moment)
         body.position = (cx, cy)
         local_poly = affinity.translate(shape.geometry(), -cx, -cy)
-        shapes = local.pymunk_shapes(body)
-        self.space.add(body)
-        for piece in shapes:
-            piece.friction = spec.friction
-            piece.collision_type = COLLISION_MOVABLE
-            self.space.add(piece)
-            self.shape_owner[piece] = ("movable", name)
+        shapes = self._add_body(body, local, spec.friction, ("movable", name))
         mu_force = spec.floor_friction * mass * GRAVITY
         radius = math.sqrt(moment / mass) if mass > 0 else 0.0
         for joint in (pymunk.PivotJoint(self.space.static_body, body, (0, 0), (0, 0)),
@@ -233,6 +227,18 @@ class World:
         movable = Movable(name, spec.tag, body, shapes, spec, local_poly)
         self.movables.append(movable)
         return movable
+
+    def _add_body(self, body: pymunk.Body, local: Shape, friction: float, owner: tuple[str, str]) -> list:
+        """Put ``body`` and the pymunk pieces of its centred shape ``local`` in the space, as an
+        object robots may touch (the movable collision type), owned by ``owner``."""
+        shapes = local.pymunk_shapes(body)
+        self.space.add(body)
+        for piece in shapes:
+            piece.friction = friction
+            piece.collision_type = COLLISION_MOVABLE
+            self.space.add(piece)
+            self.shape_owner[piece] = owner
+        return shapes
 
     def add_moving(self, spec: ObstacleSpec | dict[str, Any], name: str) -> Movable:
         """Add an obstacle that moves by itself: a kinematic body that the physics moves at the
@@ -245,13 +251,7 @@ class World:
         (cx, cy), local = spec.shape.centred()
         body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
         body.position = (cx, cy)
-        shapes = local.pymunk_shapes(body)
-        self.space.add(body)
-        for piece in shapes:
-            piece.friction = spec.friction
-            piece.collision_type = COLLISION_MOVABLE
-            self.space.add(piece)
-            self.shape_owner[piece] = ("obstacle", name)
+        shapes = self._add_body(body, local, spec.friction, ("obstacle", name))
         movable = Movable(name, spec.tag, body, shapes, spec, affinity.translate(spec.shape.geometry(), -cx, -cy))
         self.movables.append(movable)
         self.moving.append(movable)
