@@ -47,7 +47,7 @@ def _run(sim):
 def test_wheel_speed_limit_is_counted_with_its_exact_excess(over: float, ratio: float) -> None:
     peak = 20.0 + over
     sim = _sim(DIFF,
-               lambda t: Wheels(peak, ratio * peak), max_time=0.5, max_accel=1e6, max_angular_accel=1e6)
+               lambda t: Wheels(peak, ratio * peak), max_time=0.5, max_accel=1e4, max_angular_accel=1e5)   # the bounds: never binding here
     r, warned = _run(sim)
     assert r.clipped_steps == r.driven_steps == 50
     assert r.max_excess["max_wheel_speed"]["excess"] == pytest.approx(over, rel=1e-12)

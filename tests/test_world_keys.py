@@ -70,7 +70,7 @@ def test_line_keys_are_checked():
     crossing = load_scenario_text("world: {size: [4, 4], obstacles: [{type: line, points: [[0.5, 0.5], [3, 3], "
                                   "[3, 0.5], [0.5, 3]], thickness: 0.1}]}").world.obstacles[0].shape
     assert len(crossing.geometry().interiors) == 1 and crossing.geometry().is_valid
-    with pytest.raises(ConfigError, match=r"points: expected a list of at least 2 items"):
+    with pytest.raises(ConfigError, match=r"points: expected a list of 2 to [0-9,]+ items"):
         load_scenario_text("world: {size: [4, 4], obstacles: [{type: line, points: [[1, 1]]}]}")
     spec = load_scenario_text("world: {size: [4, 4], obstacles: [{type: line, points: [[1, 1], [2, 1]]}]}")
     assert spec.world.obstacles[0].to_dict()["thickness"] == 0.1
