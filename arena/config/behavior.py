@@ -15,11 +15,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import Any
+from typing import Any, ClassVar
 
 from .registry import BEHAVIORS
 from .schema import Field, Number, Typed
-from .specs import Build, Params, Source, dump, frozen
+from .specs import Build, Params, Source
 
 __all__ = ["BehaviorSpec", "behavior_schema", "behavior_fields"]
 
@@ -42,21 +42,11 @@ def behavior_fields(default_rate: float | None, speed: float | None = 0.5, point
 class BehaviorSpec(Params):
     """An obstacle's or a robot's behaviour: its registered ``type`` and validated keys."""
 
+    registry: ClassVar[Any] = BEHAVIORS
+
     type: str
     params: MappingProxyType
     source: Source = field(default_factory=Source)
-
-    @classmethod
-    def build(cls, checked: dict, source: Source) -> "BehaviorSpec":
-        return cls(checked["type"], frozen({k: v for k, v in checked.items() if k != "type"}), source)
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"type": self.type, **dump(BEHAVIORS.schemas()[self.type], dict(self.params))}
-
-    def __eq__(self, other: object) -> bool:
-        return isinstance(other, BehaviorSpec) and (self.type, dict(self.params)) == (other.type, dict(other.params))
-
-    __hash__ = None  # type: ignore[assignment]
 
 
 def behavior_schema() -> Build:

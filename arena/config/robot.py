@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 from types import MappingProxyType
-from typing import Any
+from typing import Any, ClassVar
 
 from ..controller import Controller
 from ..geometry import Pose
@@ -38,26 +38,18 @@ __all__ = ["DriveSpec", "SensorSpec", "ModelSpec", "ControllerRef", "RobotSpec",
 class DriveSpec(Params):
     """A robot's drive: its registered ``type`` and validated keys (angles in radians)."""
 
+    registry: ClassVar[Any] = DRIVES
+
     type: str
     params: MappingProxyType
     source: Source = field(default_factory=Source)
-
-    @classmethod
-    def build(cls, checked: dict, source: Source) -> "DriveSpec":
-        return cls(checked["type"], frozen({k: v for k, v in checked.items() if k != "type"}), source)
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"type": self.type, **dump(DRIVES.schemas()[self.type], dict(self.params))}
-
-    def __eq__(self, other: object) -> bool:
-        return isinstance(other, DriveSpec) and (self.type, dict(self.params)) == (other.type, dict(other.params))
-
-    __hash__ = None  # type: ignore[assignment]
 
 
 @dataclass(frozen=True, eq=False)
 class SensorSpec(Params):
     """One sensor of a robot model: ``type``, ``name`` and validated keys (``rate``, ``mount``, ...)."""
+
+    registry: ClassVar[Any] = SENSORS
 
     type: str
     name: str
@@ -70,14 +62,6 @@ class SensorSpec(Params):
 
     def named(self, name: str) -> "SensorSpec":
         return replace(self, name=name, params=frozen({**self.params, "name": name}))
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"type": self.type, **dump(SENSORS.schemas()[self.type], dict(self.params))}
-
-    def __eq__(self, other: object) -> bool:
-        return isinstance(other, SensorSpec) and (self.type, dict(self.params)) == (other.type, dict(other.params))
-
-    __hash__ = None  # type: ignore[assignment]
 
 
 def _named_sensors(sensors: list[SensorSpec], source: Source) -> tuple[SensorSpec, ...]:

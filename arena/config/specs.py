@@ -15,7 +15,7 @@ from collections.abc import Mapping as AbcMapping
 from dataclasses import dataclass, fields
 from pathlib import Path
 from types import MappingProxyType
-from typing import Any, Callable, Iterator
+from typing import Any, Callable, ClassVar, Iterator
 
 from ..errors import ConfigError
 from .schema import REQUIRED, Ctx, Either, FilePath, ListOf, Mapping, Pose as PoseSpec, Spec, Typed, Vec, describe
@@ -146,11 +146,26 @@ def _degrees(value: Any) -> Any:
 
 
 class Params(AbcMapping):
-    """A read-only mapping of a plugin's validated keys, ``type`` among them (a drive's or a
-    sensor's spec, as controllers read it)."""
+    """A read-only mapping of a plugin's validated keys, ``type`` among them (a drive's,
+    sensor's or behaviour's spec, as controllers read it). A subclass names the ``registry``
+    whose schemas read and write its keys; two specs are equal when type and keys are."""
 
+    registry: ClassVar[Any]
     type: str
     params: MappingProxyType
+    source: Any
+
+    @classmethod
+    def build(cls, checked: dict, source: Any) -> "Params":
+        return cls(checked["type"], frozen({k: v for k, v in checked.items() if k != "type"}), source)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"type": self.type, **dump(self.registry.schemas()[self.type], dict(self.params))}
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, type(self)) and (self.type, dict(self.params)) == (other.type, dict(other.params))
+
+    __hash__ = None  # type: ignore[assignment]
 
     def __getitem__(self, key: str) -> Any:
         if key == "type":
