@@ -10,7 +10,7 @@
 from __future__ import annotations
 
 import argparse
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 from ..batch.schema import experiment_schema
 from ..config.schema import Ctx
@@ -54,24 +54,21 @@ def add_seed(p: argparse.ArgumentParser | argparse._ArgumentGroup, help: str = "
     p.add_argument("--seed", type=_seed, default=None, metavar="N", help=help)
 
 
-def _seed(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer seed >= 0, got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"expected an integer seed >= 0, got {text!r}")
-    return value
+def _integer(minimum: int, what: str) -> Callable[[str], int]:
+    """An argparse type: an integer >= ``minimum``, else the error ``expected {what} >= minimum``."""
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            value = minimum - 1
+        if value < minimum:
+            raise argparse.ArgumentTypeError(f"expected {what} >= {minimum}, got {text!r}") from None
+        return value
+    return parse
 
 
-def _workers(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number of worker processes >= 1, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a number of worker processes >= 1, got {text!r}")
-    return value
+_seed = _integer(0, "an integer seed")
+_workers = _integer(1, "a number of worker processes")
 
 
 def add_workers(p: argparse.ArgumentParser) -> None:
