@@ -95,9 +95,9 @@ _CATEGORIES: dict[str, tuple[tuple[str, str], ...]] = {
     # (file suffix, function name) whose *cumulative* time is charged to the category
     "physics": (("pymunk/space.py", "step"),),
     "drives": (("drives/base.py", "update"), ("drives/base.py", "command"), ("robot.py", "apply_twist")),
-    "controllers": (("sim.py", "observation"), ("basic_motion.py", "step")),
+    "controllers": (("sim/control.py", "observation"), ("basic_motion.py", "step")),
     "sensors": (("sensors/pose.py", "sample"), ("sensors/base.py", "after_physics")),
-    "recording": (("sim.py", "_record"), ("robot.py", "track_path")),
+    "recording": (("sim/results.py", "_record"), ("robot.py", "track_path")),
 }
 
 
@@ -112,7 +112,7 @@ def profile_breakdown(n_robots: int, steps: int | None = None) -> dict[str, floa
     prof.disable()
     stats = pstats.Stats(prof).stats  # type: ignore[attr-defined]
     total = sum(v[2] for v in stats.values())
-    step_cum = next((v[3] for (f, _, name), v in stats.items() if f.endswith("sim.py") and name == "step"), total)
+    step_cum = next((v[3] for (f, _, name), v in stats.items() if f.endswith("sim/simulation.py") and name == "step"), total)
     out: dict[str, float] = {}
     for cat, keys in _CATEGORIES.items():
         out[cat] = sum(v[3] for (f, _, name), v in stats.items()

@@ -323,11 +323,11 @@ def run_record(seconds: float) -> dict[str, float]:
 PROFILE_CATEGORIES = {
     # category: (file suffix, function) pairs whose *cumulative* time is charged to it
     "physics (pymunk)": (("pymunk/space.py", "step"),),
-    "controllers (obs + step + command)": (("sim.py", "_run_controller"),),
+    "controllers (obs + step + command)": (("sim/control.py", "_run_controller"),),
     "drives (update + twist)": (("drives/base.py", "update"), ("robot.py", "apply_twist")),
     "poses read (once per step)": (("robot.py", "read_pose"),),
     "sensing: lidar rays and reading": (("sensors/range.py", "sample"),),
-    "recording (path, trajectory)": (("robot.py", "track_path"), ("sim.py", "_record")),
+    "recording (path, trajectory)": (("robot.py", "track_path"), ("sim/results.py", "_record")),
 }
 
 
@@ -344,7 +344,7 @@ def run_profile(n: int = 1000, steps: int = 40) -> dict[str, float]:
         sim.step()
     prof.disable()
     stats = pstats.Stats(prof).stats  # type: ignore[attr-defined]
-    total = next(v[3] for (f, _, name), v in stats.items() if f.endswith("sim.py") and name == "step")
+    total = next(v[3] for (f, _, name), v in stats.items() if f.endswith("sim/simulation.py") and name == "step")
     out = {}
     for cat, keys in PROFILE_CATEGORIES.items():
         out[cat] = sum(v[3] for (f, _, name), v in stats.items()

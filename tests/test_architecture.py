@@ -25,7 +25,7 @@ LAYERS: list[tuple[str, tuple[str, ...]]] = [
               "arena/grid.py", "arena/expr.py", "arena/controller.py")),
     ("config", ("arena/config/",)),
     ("plugins", ("arena/shapes/", "arena/drives/", "arena/sensors/", "arena/behaviors/")),
-    ("core", ("arena/world.py", "arena/robot.py", "arena/sim.py", "arena/recording.py", "arena/guard.py")),
+    ("core", ("arena/world.py", "arena/robot.py", "arena/sim/", "arena/recording.py", "arena/guard.py")),
     # services, each above the ones it builds on
     ("game", ("arena/game/",)),
     ("batch", ("arena/batch/",)),
@@ -241,7 +241,7 @@ def test_the_walker_sees_function_and_type_imports(tmp_path):
     finally:
         src.unlink()
     kinds = {(i.imported, i.kind) for i in imports}
-    assert kinds == {("arena/sim.py", "type"), ("arena/world.py", "function")}
+    assert kinds == {("arena/sim/__init__.py", "type"), ("arena/world.py", "function")}
     assert [name for _, name in lazy] == ["shapely", "arena.world"]
 
 
@@ -251,6 +251,6 @@ def test_the_cycle_finder_finds_a_circle():
 
 
 @pytest.mark.parametrize("rel, layer", [("arena/drives/fws.py", "plugins"), ("arena/config/registry.py", "config"),
-                                        ("arena/sim.py", "core"), ("arena/cli/main.py", "cli")])
+                                        ("arena/sim/simulation.py", "core"), ("arena/cli/main.py", "cli")])
 def test_layer_lookup(rel, layer):
     assert LAYERS[_layer_of(rel)][0] == layer
