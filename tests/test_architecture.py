@@ -47,7 +47,7 @@ LAZY_EXTRAS = frozenset({"pygame", "matplotlib", "dask", "distributed", "gymnasi
 #: Imports under ``if TYPE_CHECKING:`` that name a higher layer's class in annotations only,
 #: with the reason each is still there. Nothing else may reach up, not even for types.
 TYPE_ONLY_UP: dict[tuple[str, str], str] = {
-    ("arena/sensors/raycast.py", "arena/world.py"): "the ray caster is built from a World's geometry",
+    ("arena/sensors/raycast/caster.py", "arena/world.py"): "the ray caster is built from a World's geometry",
     ("arena/sensors/frame.py", "arena/world.py"): "the sensing frame holds the world it shows",
 }
 
