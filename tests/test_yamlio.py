@@ -1,4 +1,4 @@
-"""The YAML reader (arena/config/yamlio.py): bounded, strict, located errors; libyaml = pure."""
+"""The YAML reader (arena/config/yamlio/): bounded, strict, located errors; libyaml = pure."""
 
 from __future__ import annotations
 
