@@ -123,6 +123,19 @@ def test_tangent_bug_solves_a_bitmap_maze_as_it_does_the_same_maze_as_polygons(s
     assert polys.status == "reached_goal", (polys.status, polys.reason)
 
 
+def test_bug2_leaves_a_wall_it_has_touched_only_beside_it(tmp_path):
+    """Found by the robustness benchmark (maze 34, a smooth bumper): Bug 2 met the m-line
+    above a wall, closer to the goal, and refused to leave, because the touched point
+    nearest to it lay beside it and tilted the wall's normal against the goal direction;
+    it came back to its hit point and called a reachable goal ``unreachable``. The leave
+    test sweeps the disk towards the goal instead (§4.3.2)."""
+    world = F.make_world("maze", 34)
+    assert F.reachable(world, 0.18 + 0.05)
+    r, events = drive(world, tmp_path, model(friction=0.05), "bug2:Bug2")
+    assert r.status == "reached_goal", (r.status, r.reason)
+    assert any(e["type"] == "leave_point" for e in events)
+
+
 def _cup_world():
     """A cup opening towards the start, hit deep inside: every tangent point from the goal
     to it is farther from the goal than the hit point."""

@@ -135,3 +135,31 @@ def test_brushfire_labels_are_grid_distances_to_the_nearest_obstacle():
     chebyshev = np.min(np.maximum(np.abs(gy[..., None] - ys), np.abs(gx[..., None] - xs)), axis=-1)
     assert np.array_equal(brushfire(occ, 4), 1 + manhattan)
     assert np.array_equal(brushfire(occ, 8), 1 + chebyshev)
+
+
+def _leave_probe(radius: float, touches: np.ndarray, goal: tuple[float, float]):
+    """A Bug controller reduced to what ``free_towards_goal`` reads: R, the goal, the touches."""
+    from arena.controllers._boundary import BoundarySense
+    from arena.controllers.bug2 import Bug2
+    probe = object.__new__(Bug2)
+    probe.radius, probe.goal = radius, goal
+    probe.sense = BoundarySense(radius, spacing=0.0)
+    for point in touches:
+        probe.sense.add_touch((float(point[0]), float(point[1])))
+    return probe
+
+
+@settings(max_examples=200, deadline=None)
+@given(radius=st.floats(0.1, 0.5), gap=st.floats(0.0, 0.02), spacing=st.floats(0.02, 0.1),
+       offset=st.floats(0.0, 1.0), angle_deg=st.floats(20.0, 160.0), into=st.booleans())
+def test_leave_test_sweeps_the_disk_towards_the_goal(radius, gap, spacing, offset, angle_deg, into):
+    """McGough §4.3.2: a leave point is valid when moving towards the goal does not hit the
+    obstacle. A robot beside a flat wall it has touched at sparse points (none need be under
+    it) may leave at any heading 20° or more off the wall, and may not leave into it."""
+    from arena.geometry import Pose
+    xs = np.arange(-3.0, 3.0, spacing) + offset * spacing
+    touches = np.column_stack([xs, np.zeros_like(xs)])
+    a = math.radians(-angle_deg if into else angle_deg)
+    robot = Pose(0.0, radius + gap, 0.0)
+    probe = _leave_probe(radius, touches, (5.0 * math.cos(a), robot.y + 5.0 * math.sin(a)))
+    assert probe.free_towards_goal(robot) is (not into)
