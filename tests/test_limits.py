@@ -144,7 +144,7 @@ def test_the_warning_is_given_once_per_robot_and_run() -> None:
 
 def test_clipped_steps_is_a_batch_metric() -> None:
     from arena.batch.schema import METRICS
-    from arena.batch.worker import _metric
+    from arena.batch.cell import _metric
     assert "clipped_steps" in METRICS
     assert _metric("clipped_steps", {"_name": "r1"}, {}) == 0
     assert _metric("clipped_steps", {"_name": "r1", "clipped_steps": 7}, {}) == 7

@@ -18,7 +18,8 @@ when it dies, so one bad run never stops the batch.
 
 Modules: :mod:`.schema` (the file's keys), :mod:`.experiment` (the validated file),
 :mod:`.plan` (its grid of cells), :mod:`.tournament` (sides, matches and outcomes of a
-``mode: tournament`` experiment), :mod:`.worker` (one run; isolated child processes),
+``mode: tournament`` experiment), :mod:`.cell` (one run, as a row), :mod:`.worker` (the
+isolated child processes; :mod:`.child` is their side, :mod:`.pool` the warm ones),
 :mod:`.engines` (local, Dask), :mod:`.results` (the results directory), :mod:`.progress`,
 :mod:`.run` (:func:`run_batch`, :func:`tournament`); ``arena batch|compare|tournament`` is
 :mod:`arena.cli.batch`.
@@ -30,6 +31,7 @@ Modules: :mod:`.schema` (the file's keys), :mod:`.experiment` (the validated fil
 
 from __future__ import annotations
 
+from .cell import FAILED_STATUSES, run_cell
 from .experiment import (ControllerSpec, Experiment, controller_ref, experiment_from_doc, experiment_from_parts,
                          load_experiment, tournament_experiment)
 from .plan import Cell, plan
@@ -37,7 +39,7 @@ from .results import read_results
 from .run import BatchOutcome, run_batch, tournament
 from .schema import DEFAULT_METRICS, METRICS, experiment_schema
 from .tournament import match_outcome, scenario_controllers, tournament_matches, tournament_sides
-from .worker import FAILED_STATUSES, WorkerProcess, run_cell
+from .worker import WorkerProcess
 
 __all__ = ["Experiment", "ControllerSpec", "Cell", "load_experiment", "experiment_from_parts",
            "experiment_from_doc", "experiment_schema", "plan", "run_batch", "BatchOutcome", "run_cell",

@@ -12,7 +12,9 @@ from typing import Callable, Sequence
 
 from ..config.resources import install_command
 from ..errors import ConfigError
-from .worker import WorkerProcess, _failed, _ForkedProc, _keep_warm, _prefork
+from .cell import _failed
+from .pool import _keep_warm, _prefork
+from .worker import WorkerProcess, _ForkedProc
 
 __all__ = ["run_checks"]   # the rest is used by arena.batch.run
 
@@ -88,7 +90,7 @@ def _run_local(tasks: list[dict], workers: int, on_result: Callable[[dict, dict]
 
 
 def run_checks(tasks: list[dict], workers: int | None = None, time_limit: float = CHECK_TIME_LIMIT) -> list[dict]:
-    """Run pre-run checks (:func:`arena.batch.worker.run_check` tasks) in worker processes.
+    """Run pre-run checks (:func:`arena.batch.cell.run_check` tasks) in worker processes.
 
     Each check is bounded by ``time_limit`` seconds of wall clock; one that hangs or kills
     its worker comes back as a ``wall_timeout`` or ``crashed`` row instead of stalling or

@@ -5,7 +5,7 @@ from __future__ import annotations
 import sys
 import time
 
-from .worker import FAILED_STATUSES
+from .cell import FAILED_STATUSES
 
 __all__: list[str] = []
 

@@ -16,13 +16,14 @@ from typing import Any, Sequence
 
 from ..errors import ConfigError
 from ..recording import _finite
+from .cell import FAILED_STATUSES, _failed
 from .checks import failure_for
 from .engines import _run_dask, _run_local
 from .experiment import Experiment, tournament_experiment
 from .plan import Cell, plan
+from .pool import _prefork
 from .progress import _Progress
 from .results import _atomic_write, _csv_columns, _finalize, _row, _Writer, read_results
-from .worker import FAILED_STATUSES, _failed, _prefork
 
 DEFAULT_RETRY_CRASHED = 1   # a crashed run is run once more (a worker killed by the system, say)
 
