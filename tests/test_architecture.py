@@ -25,7 +25,7 @@ LAYERS: list[tuple[str, tuple[str, ...]]] = [
               "arena/grid.py", "arena/expr.py", "arena/controller.py")),
     ("config", ("arena/config/",)),
     ("plugins", ("arena/shapes/", "arena/drives/", "arena/sensors/", "arena/behaviors/")),
-    ("core", ("arena/world.py", "arena/robot.py", "arena/sim/", "arena/recording.py", "arena/guard.py")),
+    ("core", ("arena/world.py", "arena/robot.py", "arena/sim/", "arena/recording/", "arena/guard.py")),
     # services, each above the ones it builds on
     ("game", ("arena/game/",)),
     ("batch", ("arena/batch/",)),

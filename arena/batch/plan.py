@@ -14,7 +14,7 @@ import shlex
 from dataclasses import dataclass, field
 from typing import Any
 
-from ..recording import _finite
+from ..recording.results import _finite
 from .experiment import Experiment
 from .tournament import tournament_matches
 

@@ -11,7 +11,7 @@ from typing import Iterable
 
 import numpy as np
 
-from ..recording import _finite
+from ..recording.results import _finite
 from .experiment import Experiment
 from .plan import Cell
 

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any, Sequence
 
 from ..errors import ConfigError
-from ..recording import _finite
+from ..recording.results import _finite
 from .cell import FAILED_STATUSES, _failed
 from .checks import failure_for
 from .engines import _run_dask, _run_local
