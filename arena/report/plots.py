@@ -188,14 +188,17 @@ def _dodge(j: int, m: int, width: float = 0.8) -> float:
     return (j - (m - 1) / 2) * width / max(m, 1)
 
 
-def _category_axis(ax: Any, labels: Sequence[str], m: int) -> None:
-    """Categories top to bottom on the y axis, alternate rows shaded (long lists stay legible)."""
+def _category_figure(plt: Any, labels: Sequence[str], m: int) -> tuple[Any, Any]:
+    """A figure of categories top to bottom on the y axis, tall enough for ``m`` dodged series
+    per category, alternate rows shaded (long lists stay legible)."""
     n = len(labels)
+    fig, ax = plt.subplots(figsize=(6.4, min(40.0, max(2.6, 1.3 + n * (0.16 + 0.07 * m)))))
     ax.set_yticks(range(n))
     ax.set_yticklabels(labels, fontsize=8 if n <= 30 else 7)
     ax.set_ylim(n - 0.5, -0.5)
     for i in range(0, n, 2):
         ax.axhspan(i - 0.5, i + 0.5, color=(0, 0, 0, 0.035), lw=0, zorder=0)
+    return fig, ax
 
 
 def _series_legend(ax: Any, handles: Sequence[Any], title: str | None = None) -> None:
@@ -217,9 +220,7 @@ def plot_success(summary: Sequence[dict], path: Path, formats: Sequence[str] = F
     scenarios = list(dict.fromkeys(k[0] for k in counts))
     colors = controller_colors(summary)
     m = len(colors)
-    height = min(40.0, max(2.6, 1.3 + len(scenarios) * (0.16 + 0.07 * m)))
-    fig, ax = plt.subplots(figsize=(6.4, height))
-    _category_axis(ax, scenarios, m)
+    fig, ax = _category_figure(plt, scenarios, m)
     for j, (c, color) in enumerate(colors.items()):
         ys, xs, lo, hi = [], [], [], []
         for i, sc in enumerate(scenarios):
@@ -301,9 +302,7 @@ def plot_distribution(rows: Sequence[dict], metric: str, path: Path,
     scenarios = list(dict.fromkeys(k[0] for k in values))
     colors = controller_colors(rows)
     m = len(colors)
-    height = min(40.0, max(2.6, 1.3 + len(scenarios) * (0.16 + 0.07 * m)))
-    fig, ax = plt.subplots(figsize=(6.4, height))
-    _category_axis(ax, scenarios, m)
+    fig, ax = _category_figure(plt, scenarios, m)
     rng = np.random.default_rng(0)   # the dots' jitter: the same picture every time
     width = 0.8 / max(m, 1)
     for j, (c, color) in enumerate(colors.items()):
