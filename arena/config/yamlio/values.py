@@ -119,11 +119,17 @@ class _Builder:
             text = value if len(value) <= 40 else value[:37] + "..."
             raise _BuildError(f"cannot read {text!r} as {_SCALAR_KINDS[tag]} ({_tag_text(tag)})", node) from None
 
-    def sequence(self, node: SequenceNode) -> YList:
-        out = YList()
+    def container(self, cls: type, node: Node) -> Any:
+        """A new, empty :class:`YList` or :class:`YDict` for ``node``, with its file and line;
+        remembered, so an alias of the node gets the same one."""
+        out = cls()
         out.file = self.file
         out.line = node.start_mark.line + 1
         self.memo[id(node)] = out
+        return out
+
+    def sequence(self, node: SequenceNode) -> YList:
+        out = self.container(YList, node)
         lines = out.lines
         i = 0
         try:
@@ -136,10 +142,7 @@ class _Builder:
         return out
 
     def mapping(self, node: MappingNode) -> YDict:
-        out = YDict()
-        out.file = self.file
-        out.line = node.start_mark.line + 1
-        self.memo[id(node)] = out
+        out = self.container(YDict, node)
         lines = out.lines
         if any(k.tag == _MERGE for k, _ in node.value):
             merged, own = self.pairs(node)
