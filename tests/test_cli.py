@@ -101,6 +101,15 @@ def test_run_exits_2_on_bad_input(scenario, write_yaml, tmp_path, capsys, args, 
     assert len(err.strip().splitlines()) <= 2                        # one or two lines
 
 
+@pytest.mark.parametrize("option", ["--max-time", "--wall-limit"])
+@pytest.mark.parametrize("value", ["0", "-1", "inf", "nan", "abc"])
+def test_seconds_options_take_a_finite_positive_number(scenario, capsys, option, value):
+    with pytest.raises(SystemExit) as exit_info:
+        main(["run", str(scenario), option, value])
+    assert exit_info.value.code == 2
+    assert f"argument {option}: expected a number of seconds > 0, got {value!r}" in capsys.readouterr().err
+
+
 def test_validate_exit_codes(scenario, write_yaml, repo, capsys):
     bad = write_yaml("bad.yaml", "world: {size: [4, -3]}\n")
     model = repo / "robots/diff_bump.yaml"

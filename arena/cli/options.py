@@ -10,6 +10,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 from typing import Any, Callable, Sequence
 
 from ..batch.schema import experiment_schema
@@ -17,7 +18,7 @@ from ..config.schema import Ctx
 from ..errors import ConfigError
 
 __all__ = ["add_seed", "add_seeds", "add_workers", "add_set", "add_max_time", "add_scenario", "parse_seeds",
-           "SEEDS_HELP"]
+           "seconds", "SEEDS_HELP"]
 
 SEEDS_HELP = "seeds: a range 1-10, a list 1,3,5, or several values 1 2 3 (mixed freely)"
 
@@ -86,16 +87,21 @@ def add_set(p: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
 
 def add_max_time(p: argparse.ArgumentParser, what: str = "run") -> None:
     """``--max-time SECONDS``: simulated time."""
-    p.add_argument("--max-time", type=_positive, default=None, metavar="SECONDS",
+    p.add_argument("--max-time", type=seconds, default=None, metavar="SECONDS",
                    help=f"simulated seconds per {what} (default: the scenario's max_time)")
 
 
-def _positive(text: str) -> float:
+def seconds(text: str) -> float:
+    """An argparse type: a finite number of seconds > 0 (``--max-time``, ``--wall-limit``).
+
+    >>> seconds("2.5")
+    2.5
+    """
     try:
         value = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number of seconds > 0, got {text!r}") from None
-    if not value > 0:
+        value = math.nan
+    if not 0 < value < math.inf:
         raise argparse.ArgumentTypeError(f"expected a number of seconds > 0, got {text!r}")
     return value
 

@@ -15,7 +15,7 @@ from ..errors import ConfigError
 from ..report import load_reference, print_table, save_run_plot, store_deviation
 from ..sim import Simulation, load
 from ..video import VideoRecorder
-from .options import add_max_time, add_scenario, add_seed, add_set
+from .options import add_max_time, add_scenario, add_seed, add_set, seconds
 from .registry import COMMANDS, Command
 
 __all__ = ["Run", "Validate", "scenario_overrides", "add_picture_arguments", "followed_robot", "video_recorder"]
@@ -102,7 +102,7 @@ class Run(Command):
                             "robot's max and mean deviation from it printed and stored in the result; "
                             "ROBOT=CSV for another robot")
         add_picture_arguments(p)
-        p.add_argument("--wall-limit", type=_seconds, default=None, metavar="SECONDS",
+        p.add_argument("--wall-limit", type=seconds, default=None, metavar="SECONDS",
                        help="wall-clock limit of each controller call and of the whole run: a controller "
                             "call over it ends its robot with status error; the run over it ends the robots "
                             "still running with status timeout")
@@ -157,16 +157,6 @@ def _reference(args: argparse.Namespace, sim: Simulation):
     if robot not in sim.robot_by_name:
         raise ConfigError(f"no robot named {robot!r} (robots: {', '.join(sim.robot_by_name)})", key="--reference")
     return load_reference(file), robot
-
-
-def _seconds(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
-    if not (value > 0 and value < float("inf")):
-        raise argparse.ArgumentTypeError(f"expected a number of seconds > 0, got {text!r}")
-    return value
 
 
 @COMMANDS.register("validate")
