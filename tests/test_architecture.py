@@ -52,6 +52,16 @@ TYPE_ONLY_UP: dict[tuple[str, str], str] = {
 }
 
 
+#: Longest module, in lines: a longer one mixes concerns and is split by what its parts hold.
+MAX_LINES = 400
+
+#: Cohesive kernels allowed past :data:`MAX_LINES`, with the reason (their docstrings say it too).
+KERNELS: dict[str, str] = {
+    "arena/kinematics.py": "the book's closed forms, checked against the general wheel model they specialise",
+    "arena/sensors/raycast/kernels.py": "compiled kernels that call each other as compiled globals of one module",
+}
+
+
 @dataclass(frozen=True)
 class Import:
     importer: str       # a file, relative to the repository
@@ -228,6 +238,24 @@ def test_the_face_is_imported_by_no_module():
     bad = [f"{imp.importer}:{imp.line}" for rel, (imports, _) in ALL.items() for imp in imports
            if imp.imported == "arena/__init__.py"]
     assert not bad, f"import the module you need, not the package: {bad}"
+
+
+def _line_count(path: Path) -> int:
+    with path.open("rb") as fh:
+        return sum(1 for _ in fh)
+
+
+def test_no_module_is_over_the_size_limit():
+    long = {rel: n for rel in ALL if (n := _line_count(REPO / rel)) > MAX_LINES}
+    bad = [f"{rel}: {n} lines" for rel, n in sorted(long.items()) if rel not in KERNELS]
+    assert not bad, (f"modules over {MAX_LINES} lines: split each by what its parts hold (or, for a cohesive "
+                     "kernel, add it to KERNELS with the reason and say why in its docstring):\n" + "\n".join(bad))
+
+
+def test_the_kernels_say_why_they_are_long():
+    for rel in KERNELS:
+        doc = ast.get_docstring(ast.parse((REPO / rel).read_text(encoding="utf-8"))) or ""
+        assert "one module on purpose" in doc.lower(), f"{rel}: its docstring must say why it is one module"
 
 
 # the checks themselves --------------------------------------------------------------------------
