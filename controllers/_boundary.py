@@ -230,6 +230,27 @@ class BoundarySense:
         u = v[sel] / np.maximum(d, 1e-9)[:, None]
         return pts[sel], d, u
 
+    def swept_clear(self, position: tuple[float, float], direction: tuple[float, float],
+                    ahead: float, clear: float = 0.99) -> bool:
+        """Whether the robot's disk, swept ``ahead`` metres along the unit ``direction``,
+        covers none of the known boundary points (none nearer the sweep than ``clear``
+        radii: the points of a wall the robot slides along lie at one radius).
+
+        The book's "if the robot moves toward the goal it would not hit the obstacle"
+        (McGough §4.3), for a disk. A normal read at the nearest point would not do:
+        touches are sparse, and the nearest one often lies beside the robot rather than
+        under it, which tilts that normal by 20° and more.
+        """
+        pts, d, _ = self.near(position, self.radius + ahead)
+        if not len(d):
+            return True
+        gx, gy = direction
+        rx, ry = pts[:, 0] - position[0], pts[:, 1] - position[1]
+        along = rx * gx + ry * gy
+        t = np.clip(along, 0.0, ahead)
+        off_axis = np.hypot(rx - t * gx, ry - t * gy)
+        return not bool(np.any((along > 0.0) & (off_axis < clear * self.radius)))
+
     def contact_normals(self, position: tuple[float, float], eps: float = TOUCH_EPS) -> np.ndarray:
         """Unit normals (towards the robot) of the surfaces the body touches now, (K, 2).
 

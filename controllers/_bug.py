@@ -33,8 +33,6 @@ from __future__ import annotations
 import math
 from typing import Any
 
-import numpy as np
-
 import arena
 from arena.geometry import Pose
 
@@ -46,10 +44,8 @@ __all__ = ["BugBase", "range_sensor_of"]
 # A contact blocks the way to the goal when its normal is against the direction of motion.
 _BLOCKED_DOT = -0.2
 # Moving towards the goal enters the obstacle when the robot's disk, swept one radius and
-# this much more towards it, covers a known boundary point nearer the sweep's axis than
-# _SWEEP_CLEAR radii (points of a wall the robot slides along lie at one radius).
+# this much more towards it, covers a known boundary point.
 _SWEEP_AHEAD = 0.05   # [m]
-_SWEEP_CLEAR = 0.99
 # The boundary tangent turns by ±2π round a closed loop; less than this is no loop.
 _LOOP_TURN = 1.5 * math.pi
 
@@ -141,23 +137,8 @@ class BugBase(NavController):
     def free_towards_goal(self, pose: Pose) -> bool:
         """The book's "if the robot moves toward the goal it would not hit the obstacle",
         judged from the boundary points the robot knows: its disk swept a radius towards
-        the goal covers none of them.
-
-        The sweep, not the normal at the nearest point: touches are sparse, and the nearest
-        one is often beside the robot rather than under it, which tilts that normal by 20°
-        and more and refused valid leave points (Bug 2 then came back to its hit point and
-        reported a reachable goal ``unreachable``).
-        """
-        ahead = self.radius + _SWEEP_AHEAD
-        pts, d, _ = self.sense.near((pose.x, pose.y), self.radius + ahead)
-        if not len(d):
-            return True
-        gx, gy = self.goal_unit(pose)
-        rx, ry = pts[:, 0] - pose.x, pts[:, 1] - pose.y
-        along = rx * gx + ry * gy
-        t = np.clip(along, 0.0, ahead)
-        off_axis = np.hypot(rx - t * gx, ry - t * gy)
-        return not bool(np.any((along > 0.0) & (off_axis < _SWEEP_CLEAR * self.radius)))
+        the goal covers none of them (:meth:`BoundarySense.swept_clear`)."""
+        return self.sense.swept_clear((pose.x, pose.y), self.goal_unit(pose), self.radius + _SWEEP_AHEAD)
 
     def set_mode(self, mode: str, pose: Pose) -> None:
         self.mode = mode

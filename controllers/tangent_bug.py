@@ -26,7 +26,9 @@ resuming motion to goal, so that the progress made is kept; ``leave_to: heuristi
 the heuristic motion to goal at once, as the book's algorithm box reads, and can cycle
 (worlds/nav/tangent_cycle.yaml, Fig. 4.39). A full cycle round the obstacle (back where
 following began after a closed loop: the boundary tangent turned a full turn) means the
-goal is unreachable: ``Done("unreachable")``.
+goal is unreachable: ``Done("unreachable")``, once the loop was followed 3 cm beyond R. A
+loop at the preferred distance is gone round again that close first (a ``follow_closer``
+event): at ``follow_distance`` the follower passes by a door the robot fits through.
 
 Cycles: starting boundary following again where it started before (the cycle of Fig.
 4.39) ends the run with ``Done("gave_up")`` for ``leave_to: heuristic``. With ``reach`` the
@@ -64,6 +66,12 @@ from ._boundary import BoundaryFollower
 from ._nav import NavController
 
 __all__ = ["TangentBug", "discontinuities"]
+
+# [m] beyond R: how close the follower goes round a loop again before the loop counts as
+# proof (the preferred distance is follow_distance - R)
+_CLOSE_GAP = 0.03
+# [m] beyond R: how far ahead the disk is swept to judge that the goal direction is free
+_SWEEP_AHEAD = 0.05
 
 
 def _fill_dropouts(ranges: np.ndarray, delta: float, wrap: bool) -> np.ndarray:
@@ -339,10 +347,12 @@ class TangentBug(NavController):
         ex["min"] = min(ex["min"], d_goal)
         if d_goal > ex["best_d"] + 0.02 and not passed:
             return None
-        near = self.sense.nearest(p)
-        if near is not None and near[1][0] * math.cos(g_head) + near[1][1] * math.sin(g_head) < -0.05:
-            return arena.Done("unreachable", "TangentBug: round the whole boundary, the goal direction at its "
-                                             "point closest to the goal enters the obstacle")
+        if not self.sense.swept_clear(p, (math.cos(g_head), math.sin(g_head)), self.radius + _SWEEP_AHEAD):
+            done = self._unreachable_or_closer(p, "TangentBug: round the whole boundary, the goal direction "
+                                                  "at its point closest to the goal enters the obstacle")
+            if done is None:     # round again, closer
+                self.exhaustive = {"phase": "round", "best": p, "best_d": d_goal, "min": math.inf}
+            return done
         self.exhaustive = None
         self.mode = "motion_to_goal"
         self.h_best = math.inf
@@ -350,6 +360,19 @@ class TangentBug(NavController):
         self.event("leave_point", x=round(p[0], 4), y=round(p[1], 4))
         self.event("mode", mode="motion_to_goal", x=round(p[0], 4), y=round(p[1], 4))
         return self.toward(g_head, pose)
+
+    def _unreachable_or_closer(self, p: tuple[float, float], reason: str) -> Any:
+        """``Done("unreachable")`` for a loop followed at the closest distance; else follow
+        closer and go round again, returning None. At the preferred distance the follower
+        passes by any opening narrower than 2 ``follow_distance`` (a door the robot fits
+        through), so a loop there proves nothing (§4.3.4 assumes the boundary itself)."""
+        if self.follower.range_gap <= _CLOSE_GAP + 1e-9:
+            return arena.Done("unreachable", reason)
+        self.follower.range_gap = _CLOSE_GAP
+        self.away = False
+        self._anchor = (p, self.follower.turning)
+        self.event("follow_closer", gap=_CLOSE_GAP, x=round(p[0], 4), y=round(p[1], 4))
+        return None
 
     def _followed_run(self, ranges: np.ndarray) -> np.ndarray:
         """Beam indices of the followed obstacle: the nearest beam and its neighbours
@@ -417,8 +440,10 @@ class TangentBug(NavController):
         elif self.away and d_start < 0.4 and abs(self.follower.turning - self._anchor[1]) > 1.5 * math.pi:
             # a closed loop (the boundary tangent turned a full turn): §4.3.4's full cycle
             if ex is None:
-                return arena.Done("unreachable", "TangentBug: a full cycle round the obstacle")
-            if ex["phase"] == "round":
+                done = self._unreachable_or_closer(p, "TangentBug: a full cycle round the obstacle")
+                if done is not None:
+                    return done
+            elif ex["phase"] == "round":
                 ex["phase"] = "to_best"
                 self.away = False
                 self._anchor = (p, self.follower.turning)

@@ -136,6 +136,20 @@ def test_bug2_leaves_a_wall_it_has_touched_only_beside_it(tmp_path):
     assert any(e["type"] == "leave_point" for e in events)
 
 
+@pytest.mark.parametrize("family, seed", [("rooms", 63), ("rooms", 158)])
+def test_tangent_bug_goes_round_closer_before_it_calls_a_room_closed(family, seed, tmp_path):
+    """Found by the robustness benchmark: in a room whose door is narrower than twice the
+    follow distance (R + 0.1 m) but wide enough for the robot, tangent bug followed the
+    walls past the door, closed the loop and reported a reachable goal ``unreachable``.
+    A loop counts as proof only when followed close (R + 3 cm): it goes round again closer,
+    finds the door and arrives (§4.3.4)."""
+    world = F.make_world(family, seed)
+    assert F.reachable(world, 0.18 + 0.05)
+    r, events = drive(world, tmp_path, model(friction=0.05, lidar=LIDAR), "tangent_bug:TangentBug")
+    assert r.status == "reached_goal", (r.status, r.reason)
+    assert any(e["type"] == "follow_closer" for e in events)
+
+
 def _cup_world():
     """A cup opening towards the start, hit deep inside: every tangent point from the goal
     to it is farther from the goal than the hit point."""
