@@ -47,9 +47,7 @@ Params: ``speed`` [m/s] (0.3), ``range`` [m] (R, default the lidar's range_max),
 ``delta`` [m] (0.4), ``margin`` [m] (0.12), ``follow_distance`` [m] (R_robot + 0.1),
 ``epsilon`` [m] (0.1), ``leave_to`` (``"reach"`` | ``"heuristic"``), ``max_stalls`` (40),
 ``max_time`` [s] (600, then ``Done("gave_up")``), ``lidar_sensor``, ``pose_sensor``, ``goal``.
-
->>> discontinuities(np.array([2.0, 2.0, np.inf, np.inf, 1.0, 1.05]), delta=0.4, wrap=False)
-[(1, 1), (4, -1)]
+The range map's jumps are read by :mod:`controllers._scan`.
 """
 
 from __future__ import annotations
@@ -64,6 +62,7 @@ from arena.geometry import Pose
 
 from ._boundary import BoundaryFollower
 from ._nav import NavController
+from ._scan import discontinuities, fill_dropouts
 
 __all__ = ["TangentBug", "discontinuities"]
 
@@ -72,58 +71,6 @@ __all__ = ["TangentBug", "discontinuities"]
 _CLOSE_GAP = 0.03
 # [m] beyond R: how far ahead the disk is swept to judge that the goal direction is free
 _SWEEP_AHEAD = 0.05
-
-
-def _fill_dropouts(ranges: np.ndarray, delta: float, wrap: bool) -> np.ndarray:
-    """Ranges with single and double missing beams (inf between two finite neighbours that
-    agree within ``delta``: a dropout, not a gap) filled by the mean of the neighbours.
-
-    >>> _fill_dropouts(np.array([2.0, np.inf, 2.1, np.inf, np.inf, 5.0]), 0.4, False).tolist()
-    [2.0, 2.05, 2.1, inf, inf, 5.0]
-    """
-    r = ranges.copy()
-    n = len(r)
-    if n < 4:
-        return r
-    bad = ~np.isfinite(r)
-    if not bad.any() or bad.all():
-        return r
-    fin = np.where(bad, np.nan, r)
-    for gap in (1, 2):
-        before, after = np.roll(fin, 1), np.roll(fin, -gap)   # r[k - 1], r[k + gap]
-        run = bad.copy()
-        for j in range(1, gap):
-            run &= np.roll(bad, -j)
-        with np.errstate(invalid="ignore"):
-            ok = run & (np.abs(before - after) < delta)
-        if not wrap:
-            ok[:1] = False
-            ok[n - gap:] = False
-        for k in np.nonzero(ok)[0].tolist():
-            for j in range(gap):
-                r[(k + j) % n] = 0.5 * (before[k] + after[k])
-    return r
-
-
-def discontinuities(ranges: np.ndarray, delta: float, wrap: bool = True) -> list[tuple[int, int]]:
-    """Beams at the near end of each jump of the range map: (index, direction) where
-    direction +1 means the jump (the free side) is at index + 1, −1 at index − 1."""
-    r = np.asarray(ranges, dtype=float)
-    n = len(r)
-    a = r if wrap else r[:-1]
-    b = np.roll(r, -1) if wrap else r[1:]
-    fa, fb = np.isfinite(a), np.isfinite(b)
-    with np.errstate(invalid="ignore"):
-        up = fa & (~fb | (b - a > delta))        # the far side is at k + 1
-        down = fb & (~fa | (a - b > delta))      # the far side is at k
-    ks = np.nonzero(up | down)[0]
-    out = []
-    for k in ks.tolist():
-        if up[k]:
-            out.append((k, 1))
-        elif down[k]:
-            out.append(((k + 1) % n, -1))
-    return out
 
 
 class TangentBug(NavController):
@@ -177,7 +124,7 @@ class TangentBug(NavController):
     def _points(self, scan: Any, pose: Pose) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Ranges (inf beyond R), world beam angles and hit points, from where the robot
         stood when the scan was taken."""
-        ranges = _fill_dropouts(np.asarray(scan.ranges, dtype=float), self.delta, self.wrap)
+        ranges = fill_dropouts(np.asarray(scan.ranges, dtype=float), self.delta, self.wrap)
         ranges = np.where(ranges < self.R, ranges, np.inf)
         x, y, theta = self.scan_pose if self.scan_pose is not None else (pose.x, pose.y, pose.theta)
         ang = theta + scan.angle_min + scan.angle_increment * np.arange(len(ranges))

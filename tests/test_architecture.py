@@ -246,7 +246,9 @@ def _line_count(path: Path) -> int:
 
 
 def test_no_module_is_over_the_size_limit():
-    long = {rel: n for rel in ALL if (n := _line_count(REPO / rel)) > MAX_LINES}
+    # the shipped controllers install as arena.controllers: the same limit holds for them
+    shipped = [_rel(p) for p in sorted((REPO / "controllers").glob("*.py"))]
+    long = {rel: n for rel in [*ALL, *shipped] if (n := _line_count(REPO / rel)) > MAX_LINES}
     bad = [f"{rel}: {n} lines" for rel, n in sorted(long.items()) if rel not in KERNELS]
     assert not bad, (f"modules over {MAX_LINES} lines: split each by what its parts hold (or, for a cohesive "
                      "kernel, add it to KERNELS with the reason and say why in its docstring):\n" + "\n".join(bad))
