@@ -8,7 +8,12 @@ Prints, all measured in this run on this machine (no numbers are asserted):
 2. the real-time factor of 10 robots, each with a 360-beam lidar at 10 Hz and an
    8-switch bump ring, dt = 0.01;
 3. IR-SIM on the same 10-robot lidar scenario (installed with ``pip install ir-sim`` into
-   benchmarks/.irsim-venv, created on first use; ``--no-irsim`` skips it) and the ratio.
+   benchmarks/.irsim-venv, created on first use; ``--no-irsim`` skips it) and the ratio;
+4. one sensing round of N = 100 and 1000 lidar robots (``bench_scale.py``'s swarm: every
+   360-beam lidar sampled once), CPU time, read in groups as the simulation does against
+   each lidar read alone (a group of one: the same rays, kernel and readings) in the same
+   process, and the compiled kernel's share; ``--only-rounds`` runs this part alone
+   (``ARENA_ROOT=<checkout>`` measures another checkout's code).
 
 Targets (issue 4): >= 2 M rays/s for (a) and (b) on one core, >= 10x the pymunk-per-beam
 baseline, >= 10x IR-SIM's real-time factor.
@@ -27,13 +32,16 @@ import tempfile
 import textwrap
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pymunk
 import yaml
 
 HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE.parent))
+# ARENA_ROOT=<checkout>: measure another checkout's code the same way (before/after pairs)
+sys.path.insert(0, os.environ.get("ARENA_ROOT", str(HERE.parent)))
+sys.path.insert(1, str(HERE))
 
 import arena  # noqa: E402
 from arena.sensors.raycast import RayCaster  # noqa: E402
@@ -230,12 +238,78 @@ def bench_irsim(tmp: Path, steps: int) -> float | None:
     return rtf
 
 
+def _round_times(sim: Any, read: Any, rounds: int) -> tuple[float, float]:
+    """Best CPU time of ``read(frame, sensors)`` over ``rounds`` fresh frames, and the
+    kernel's CPU time in that round."""
+    import importlib
+    try:
+        caster_module = importlib.import_module("arena.sensors.raycast.caster")
+    except ImportError:   # an older checkout: one module
+        caster_module = importlib.import_module("arena.sensors.raycast")
+    kernel = caster_module._nb_cast
+    spent = [0.0]
+
+    def timed(*args: Any) -> None:
+        t0 = time.process_time()
+        kernel(*args)
+        spent[0] += time.process_time() - t0
+    frame = sim.frame
+    sensors = [s for r in sim.robots for s in r.sensors]
+    best = (math.inf, 0.0)
+    caster_module._nb_cast = timed
+    try:
+        for _ in range(rounds):
+            spent[0] = 0.0
+            frame.update(frame.t, frame.step, frame.poses)     # a new frame: nothing cached
+            t0 = time.process_time()
+            read(frame, sensors)
+            best = min(best, (time.process_time() - t0, spent[0]))
+    finally:
+        caster_module._nb_cast = kernel
+    return best
+
+
+def bench_rounds(counts: tuple[int, ...], rounds: int) -> list[dict[str, float]]:
+    """One sensing round of ``n`` lidar robots: grouped (as the simulation samples) and
+    each lidar alone, alternating, in this process."""
+    from bench_scale import swarm_scenario
+
+    def grouped(frame: Any, sensors: list) -> None:
+        for s in sensors:
+            s.reading = s.sample(frame)
+
+    def alone(frame: Any, sensors: list) -> None:
+        for s in sensors:
+            s.reading = frame._read([s])[0] if hasattr(frame, "_read") else s.sample(frame)
+    rows = []
+    for n in counts:
+        sim = arena.load_text(yaml.safe_dump(swarm_scenario(n, True)), file=f"<scale-{n}>")
+        for _ in range(20):
+            sim.step()
+        g, a = [], []
+        for _ in range(3):
+            g.append(_round_times(sim, grouped, rounds))
+            a.append(_round_times(sim, alone, rounds))
+        (tg, kg), (ta, ka) = min(g), min(a)
+        rows.append({"robots": n, "grouped_ms": tg * 1e3, "kernel_ms": kg * 1e3, "alone_ms": ta * 1e3,
+                     "alone_kernel_ms": ka * 1e3})
+        print(f"  {n:5d} lidar robots: grouped {tg * 1e3:7.1f} ms/round (kernel {kg * 1e3:6.1f}, the rest "
+              f"{(tg - kg) / n * 1e6:5.1f} us/lidar); each alone {ta * 1e3:7.1f} ms (kernel {ka * 1e3:6.1f}, the rest "
+              f"{(ta - ka) / n * 1e6:5.1f} us/lidar); alone/grouped {ta / tg:4.2f}", flush=True)
+    return rows
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--no-irsim", action="store_true", help="skip the IR-SIM comparison")
     ap.add_argument("--quick", action="store_true", help="shorter timings")
+    ap.add_argument("--only-rounds", action="store_true", help="only the sensing rounds of many lidar robots")
     args = ap.parse_args()
     t = 0.5 if args.quick else 2.0
+    if args.only_rounds:
+        print("4. one sensing round of many lidar robots (CPU time, best of each)")
+        bench_rounds((100, 1000), 3 if args.quick else 6)
+        return
     print("1. ray casting, 360 beams x 10 m, one scan per call")
     with tempfile.TemporaryDirectory() as tmpdir:
         tmp = Path(tmpdir)
@@ -249,6 +323,8 @@ def main() -> None:
         print(f"  {name} {r['rays_per_s'] / 1e6:.2f} M rays/s (target >= 2), {r['rays_per_s'] / r['pymunk']:.1f}x "
               f"pymunk per beam (target >= 10)")
     print(f"  10-robot real-time factor {rtf:.1f}" + (f"; {rtf / irsim:.1f}x IR-SIM (target >= 10)" if irsim else ""))
+    print("4. one sensing round of many lidar robots (CPU time, best of each)")
+    bench_rounds((100, 1000), 3 if args.quick else 6)
 
 
 if __name__ == "__main__":

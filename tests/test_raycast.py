@@ -475,23 +475,39 @@ def test_a_batch_of_casts_gives_each_cast_its_own_hits(backend, seed, n_casts, n
 
 
 def test_the_frame_batches_the_range_sensors_due_in_a_step():
-    """A frame serves each due range sensor its rays' hits from one batch: the same readings
-    as casting each sensor's rays alone; an extra sample in the same frame casts alone."""
+    """Range sensors due in a step are read with their group; a sensor with rays that is not
+    a range sensor gets its hits from the step's batch of those: the same hits as casting
+    its rays alone, and an extra request in the same frame casts alone."""
+    from arena.sensors.frame import SensingFrame
+
+    class Beams:        # a sensor with rays, not a RangeSensor
+        def __init__(self, index, n):
+            self.index, self.range_max, self.period_steps, self.n = index, 6.0, 2, n
+
+        def rays(self, frame):
+            x, y, th = frame.poses[self.index]
+            ang = th + np.linspace(-1.0, 1.0, self.n)
+            return np.array([x, y]), np.column_stack([np.cos(ang), np.sin(ang)])
+
     sensors = ("[{name: lidar, type: lidar, beams: 90, range: [0.05, 5]}, {name: sonar, type: sonar, count: 3, "
                "end_deg: 90, ring_radius: 0.1}, {name: ir, type: ir}, {name: slow, type: lidar, beams: 8, rate: 2}]")
     sim = arena.load_text(ROBOTS_YAML.replace("sensors: [{name: lidar, type: lidar, beams: 360, range: [0.05, 10]}]",
                                               f"sensors: {sensors}"))
     for _ in range(10):
         sim.step()
-    frame, robot = sim.frame, sim.robots[0]
-    for sensor in robot.sensors:
-        origins, dirs = sensor.rays(frame)
-        alone = frame.cast(origins, dirs, sensor.range_max, sensor.index)
-        fresh = frame.hits(sensor)                       # not from the step's batch any more: cast alone
-        np.testing.assert_array_equal(fresh.ranges, alone.ranges)
-    frame.update(frame.t, 20, frame.poses)               # a step when the 2 Hz lidar is not due
-    batch = {s.name: frame.hits(s).ranges for s in robot.sensors}
-    assert frame._batch_serial == frame._serial and set(batch) == {"lidar", "sonar", "ir", "slow"}
-    for sensor in robot.sensors:
-        origins, dirs = sensor.rays(frame)
-        np.testing.assert_array_equal(batch[sensor.name], frame.cast(origins, dirs, sensor.range_max, sensor.index).ranges)
+    extra = [Beams(0, 40), Beams(1, 3)]
+    sim.robots[0].sensors.append(extra[0])
+    sim.robots[1].sensors.append(extra[1])
+    frame = SensingFrame(sim.world, sim.robots)
+    frame.update(sim.frame.t, 20, sim.frame.poses)      # a step when the 2 Hz lidar is not due
+    readings = {s.name: frame.reading(s) for s in sim.robots[0].sensors if hasattr(s, "readings_of")}
+    assert set(readings) == {"lidar", "sonar", "ir", "slow"} and not frame._readings
+    assert set(frame._batch) == {id(b) for b in extra}
+    for b in extra:
+        batched = frame.hits(b)
+        origins, dirs = b.rays(frame)
+        alone = frame.cast(origins, dirs, b.range_max, b.index)
+        for field in RayHits._fields:
+            np.testing.assert_array_equal(getattr(batched, field), getattr(alone, field), err_msg=field)
+        np.testing.assert_array_equal(frame.hits(b).ranges, alone.ranges)      # not in the batch any more
+    assert not frame._batch

@@ -11,9 +11,13 @@ Ray casts through :meth:`SensingFrame.cast` see the static map, the movable obje
 every robot but the caster's own; the moving geometry is indexed in a bucket grid, so a
 ray's cost does not grow with the number of robots, and the hits are bit for bit those
 of testing every robot and object (see :mod:`arena.sensors.raycast`). Range sensors
-(anything with ``rays(frame)``, ``range_max`` and ``index``) get theirs from
-:meth:`SensingFrame.hits`: on the first request in a step the frame casts the rays of every
-range sensor due that step in one batch, so the per-cast overhead is paid once per step.
+(:class:`~arena.sensors.range.RangeSensor`: lidar, sonar, IR) get their readings from
+:meth:`SensingFrame.reading`: on the first request in a step the frame reads every range
+sensor due that step, in groups of one class and ray count: each group's rays built at
+once, cast in one batched call, their noise and limits applied at once, so the per-sensor
+overhead is paid once per group. Other sensors with rays (anything with ``rays(frame)``,
+``range_max`` and ``index``) get their hits from :meth:`SensingFrame.hits`, cast in one
+batch too.
 
 >>> import arena
 >>> sim = arena.load_text('''
@@ -38,12 +42,17 @@ from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 
+from .group import SensorGroup
 from .raycast import _EMPTY_DYNAMIC, Bodies, Dynamic, RayCaster, RayHits, movable_poses, raycaster
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..world import World
 
 __all__ = ["SensingFrame"]
+
+#: rays per batched cast of one group of range sensors
+GROUP_RAYS = 16384
+_MISSING = object()
 
 
 class SensingFrame:
@@ -67,6 +76,9 @@ class SensingFrame:
         #: the range sensors (``rays``), batched by :meth:`hits`
         self._ray_sensors = [s for r in robots for s in r.sensors if callable(getattr(s, "rays", None))]
         self._batch: dict[int, RayHits] = {}
+        self._readings: dict[int, Any] = {}
+        #: the groups of the range sensors due in a step, by which sensors are due
+        self._plans: dict[bytes, tuple[list[SensorGroup], list[Any]]] = {}
         self._batch_serial = -1
         self.robot_names: tuple[str, ...] = tuple(r.name for r in robots)
         self.robot_teams: tuple[str | None, ...] = tuple(getattr(r, "team", None) for r in robots)
@@ -128,10 +140,21 @@ class SensingFrame:
         dynamic = self.dynamic
         return self._caster.cast(origins, directions, max_range, exclude_robot, dynamic=dynamic)  # type: ignore[union-attr]
 
+    def reading(self, sensor: Any) -> Any:
+        """``sensor``'s reading (a :class:`~arena.sensors.range.RangeSensor`'s): from this
+        step's batch of every range sensor due now (each entry serves one sample), else read
+        alone (a group of one: the same reading)."""
+        if self._batch_serial != self._serial:
+            self._cast_due()
+        reading = self._readings.pop(id(sensor), _MISSING)
+        if reading is _MISSING:
+            reading = self._read([sensor])[0]
+        return reading
+
     def hits(self, sensor: Any) -> RayHits:
         """The hits of ``sensor.rays(self)`` (up to ``sensor.range_max``, ignoring robot
-        ``sensor.index``): from this step's batch of every range sensor due now (each
-        sensor's batch entry serves one sample), else cast alone."""
+        ``sensor.index``): for a sensor with rays that is not a range sensor, from this step's
+        batch of those due now (each entry serves one sample); else cast alone."""
         if self._batch_serial != self._serial:
             self._cast_due()
         hits = self._batch.pop(id(sensor), None)
@@ -140,27 +163,63 @@ class SensingFrame:
             return self.cast(origins, directions, sensor.range_max, sensor.index)
         return hits
 
+    def _moving(self) -> tuple[RayCaster, Dynamic]:
+        """The caster and the moving geometry a batch is cast against."""
+        if len(self._robots) == 1 and not self.world.movables:
+            # every ray here ignores the one robot, the only moving body: nothing moving to see
+            return self.caster, _EMPTY_DYNAMIC
+        dynamic = self.dynamic
+        return self._caster, dynamic  # type: ignore[return-value]
+
+    def _read(self, sensors: Sequence[Any]) -> list[Any]:
+        """The readings of range sensors of one ``batch_key``: rays, one cast, readings."""
+        cls = type(sensors[0])
+        origins, directions = cls.rays_of(sensors, self)
+        caster, dynamic = self._moving()
+        hits = caster.cast_scans(origins, directions, sensors[0].ray_count,
+                                 [s.range_max for s in sensors], [s.index for s in sensors], dynamic)
+        return cls.readings_of(sensors, hits)
+
     def _cast_due(self) -> None:
         self._batch_serial = self._serial
         self._batch = {}
-        due = [s for s in self._ray_sensors if self.step % s.period_steps == 0]
-        if not due:
-            return
-        casts = []
+        self._readings = {}
+        step = self.step
+        due = bytes(step % s.period_steps == 0 for s in self._ray_sensors)
+        plan = self._plans.get(due)
+        if plan is None:
+            plan = self._plan([s for s, d in zip(self._ray_sensors, due) if d])
+            if len(self._plans) >= 64:     # many sampling patterns (rates): keep the cache small
+                self._plans.clear()
+            self._plans[due] = plan
+        groups, others = plan
+        for group in groups:
+            self._readings.update(zip(map(id, group), self._read(group)))
+        if others:
+            casts = []
+            for sensor in others:
+                origins, directions = sensor.rays(self)
+                casts.append((origins, directions, sensor.range_max, sensor.index))
+            caster, dynamic = self._moving()
+            hits = [caster.cast(*casts[0], dynamic=dynamic)] if len(casts) == 1 else caster.cast_many(casts, dynamic)
+            self._batch = {id(sensor): h for sensor, h in zip(others, hits)}
+
+    @staticmethod
+    def _plan(due: list[Any]) -> tuple[list[SensorGroup], list[Any]]:
+        """The due range sensors in groups of one ``batch_key`` of at most ``GROUP_RAYS`` rays
+        (the arrays of a group stay small), and the other sensors with rays."""
+        by_key: dict[Any, list[Any]] = {}
+        others = []
         for sensor in due:
-            origins, directions = sensor.rays(self)
-            casts.append((origins, directions, sensor.range_max, sensor.index))
-        if len(self._robots) == 1 and not self.world.movables:
-            # every ray here ignores the one robot, the only moving body: nothing moving to see
-            caster, dynamic = self.caster, _EMPTY_DYNAMIC
-        else:
-            dynamic = self.dynamic
-            caster = self._caster
-        if len(casts) == 1:
-            hits = [caster.cast(*casts[0], dynamic=dynamic)]  # type: ignore[union-attr]
-        else:
-            hits = caster.cast_many(casts, dynamic)  # type: ignore[union-attr]
-        self._batch = {id(sensor): h for sensor, h in zip(due, hits)}
+            if hasattr(sensor, "readings_of"):
+                by_key.setdefault(sensor.batch_key(), []).append(sensor)
+            else:
+                others.append(sensor)
+        groups = []
+        for members in by_key.values():
+            size = max(1, GROUP_RAYS // max(members[0].ray_count, 1))
+            groups.extend(SensorGroup(members[a:a + size]) for a in range(0, len(members), size))
+        return groups, others
 
     def robot_pose_array(self) -> np.ndarray:
         """The robots' poses as an ``(N, 3)`` array (a new array each call)."""

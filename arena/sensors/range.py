@@ -21,14 +21,15 @@ body frame, counter-clockwise from forward.
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, Sequence
 
 import numpy as np
 
 from ..config.schema import Ctx, Field, Mapping, Number, Str, Vec, angle_deg
 from ..config.registry import SENSORS
 from .base import Sensor, common_fields
-from .noise import apply_range_noise, noise_field
+from .group import fixed
+from .noise import apply_range_noise_rows, noise_field
 from .readings import Range, Scan
 
 __all__ = ["RangeSensor", "Lidar", "Sonar", "IR", "Servo", "ring_angles", "sharp_voltage",
@@ -65,7 +66,22 @@ def ring_angles(count: int, start: float, end: float) -> np.ndarray:
 
 
 class RangeSensor(Sensor):
-    """Shared mechanism: cast rays from the mount, add noise, apply the range limits."""
+    """Shared mechanism: cast rays from the mount, add noise, apply the range limits.
+
+    Range sensors are read in groups: the :class:`~arena.sensors.frame.SensingFrame` takes
+    the range sensors due in a step, groups them by :meth:`batch_key` (class and rays per
+    sample), gets each group's rays from :meth:`rays_of`, casts them in one batched call
+    and turns the hits into readings with :meth:`readings_of`: the raw ranges of every
+    sensor (:meth:`measure_rows`), their noise and range limits all at once
+    (:meth:`finish_rows`), one reading each (:meth:`make_reading`). A sensor sampled alone is a
+    group of one, so its reading is bit for bit the same either way. A subclass gives
+    ``ray_count`` and ``range_count``, :meth:`rays`, :meth:`make_reading` and either :meth:`measure` or a
+    vectorised :meth:`measure_rows`.
+    """
+
+    #: rays cast per sample, and ranges in a reading (set by each subclass)
+    ray_count: int = 1
+    range_count: int = 1
 
     def __init__(self, name: str, params: dict[str, Any], rng: np.random.Generator) -> None:
         super().__init__(name, params, rng)
@@ -74,18 +90,73 @@ class RangeSensor(Sensor):
 
     def rays(self, frame: Any) -> tuple[np.ndarray, np.ndarray]:
         """``(origins, directions)`` of this sample's rays in the world: one ``(2,)`` origin
-        or one per ray, ``(R, 2)`` directions; the frame casts them (see
-        :meth:`~arena.sensors.frame.SensingFrame.hits`)."""
+        or one per ray, ``(R, 2)`` directions."""
+        raise NotImplementedError
+
+    def batch_key(self) -> tuple[Any, ...]:
+        """Sensors with equal keys are cast and finished together."""
+        return (type(self), self.ray_count, self.range_count)
+
+    def sample(self, frame: Any) -> Any:
+        return frame.reading(self)
+
+    # the group mechanism (the frame calls these with sensors of one batch_key) ----------------
+    @classmethod
+    def rays_of(cls, sensors: Sequence["RangeSensor"], frame: Any) -> tuple[np.ndarray, np.ndarray]:
+        """The rays of every sensor, sensor after sensor: origins ``(S, 2)`` (one per sensor)
+        or ``(S * R, 2)`` (one per ray), directions ``(S * R, 2)``."""
+        parts = [sensor.rays(frame) for sensor in sensors]
+        origins = [np.reshape(o, (-1, 2)) for o, _ in parts]
+        directions = np.concatenate([d for _, d in parts])
+        if all(len(o) == 1 for o in origins):
+            return np.concatenate(origins), directions
+        rays = sensors[0].ray_count
+        return np.concatenate([np.broadcast_to(o, (rays, 2)) for o in origins]), directions
+
+    @classmethod
+    def readings_of(cls, sensors: Sequence["RangeSensor"], hits: Any) -> list[Any]:
+        """Each sensor's reading from ``hits`` (:class:`~arena.sensors.raycast.RayHits`
+        of :meth:`rays_of`'s rays, ``ray_count`` rows a sensor)."""
+        ranges = cls.finish_rows(sensors, cls.measure_rows(sensors, hits))
+        return [sensor.make_reading(row) for sensor, row in zip(sensors, ranges)]
+
+    @classmethod
+    def measure_rows(cls, sensors: Sequence["RangeSensor"], hits: Any) -> np.ndarray:
+        """``(S, K)`` noiseless ranges, a row per sensor (default: each sensor's :meth:`measure`)."""
+        rays = sensors[0].ray_count
+        return np.stack([sensor.measure(type(hits)(*(f[k * rays:(k + 1) * rays] for f in hits)))
+                         for k, sensor in enumerate(sensors)])
+
+    @classmethod
+    def finish_rows(cls, sensors: Sequence["RangeSensor"], ranges: np.ndarray) -> np.ndarray:
+        """Noise (each sensor's own, from its own generator), then :meth:`limit_rows`, of
+        every row at once; a new array."""
+        out = apply_range_noise_rows(np.array(ranges, dtype=np.float64), [s.noise for s in sensors],
+                                     [s.rng for s in sensors])
+        return cls.limit_rows(sensors, out)
+
+    @classmethod
+    def limit_rows(cls, sensors: Sequence["RangeSensor"], out: np.ndarray) -> np.ndarray:
+        """In place: hits nearer than ``range_min`` read ``range_min``; beyond ``range_max``
+        read ``inf``."""
+        lo = np.array([s.range_min for s in sensors])[:, None]
+        hi = np.array([s.range_max for s in sensors])[:, None]
+        np.maximum(out, lo, out=out, where=np.isfinite(out))
+        out[out > hi] = np.inf
+        return out
+
+    # one sensor --------------------------------------------------------------------------------
+    def measure(self, hits: Any) -> np.ndarray:
+        """This sensor's noiseless ranges from its rays' hits."""
+        return hits.ranges
+
+    def make_reading(self, ranges: np.ndarray) -> Any:
+        """The reading of finished (noisy, limited) ``ranges``."""
         raise NotImplementedError
 
     def finish(self, ranges: np.ndarray) -> np.ndarray:
-        """Noise, then limits: hits nearer than ``range_min`` read ``range_min``; beyond
-        ``range_max`` read ``inf``."""
-        out = apply_range_noise(ranges, self.noise, self.rng)
-        # in place, finite entries only (the same values as out[finite] = max(out[finite], ...))
-        np.maximum(out, self.range_min, out=out, where=np.isfinite(out))
-        out[out > self.range_max] = np.inf
-        return out
+        """Noise, then limits, of one sample's ranges (:meth:`finish_rows` of one row)."""
+        return type(self).finish_rows([self], np.reshape(ranges, (1, -1)))[0]
 
 
 # --------------------------------------------------------------------------------------------
@@ -130,6 +201,7 @@ class Lidar(RangeSensor):
         self.angle_increment = inc
         self._unit = np.column_stack([np.cos(self.rel_angles), np.sin(self.rel_angles)])
         self._ux, self._uy = self._unit[:, 0].copy(), self._unit[:, 1].copy()
+        self.ray_count = self.range_count = beams
 
     def rays(self, frame: Any) -> tuple[np.ndarray, np.ndarray]:
         x, y, th = self.mount_pose(frame)
@@ -140,10 +212,34 @@ class Lidar(RangeSensor):
         np.add(s * ux, c * uy, out=dirs[:, 1])
         return np.array([x, y]), dirs
 
-    def sample(self, frame: Any) -> Scan:
-        hits = frame.hits(self)
-        return Scan(self.finish(hits.ranges), self.angle_min, self.angle_increment,
-                    self.range_min, self.range_max)
+    @classmethod
+    def rays_of(cls, sensors: Sequence["Lidar"], frame: Any) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`rays` of every lidar at once: the same arithmetic, element for element
+        (the mount poses as :meth:`~arena.sensors.base.Sensor.mount_pose` computes them,
+        ``math.cos``/``math.sin`` per sensor)."""
+        index, mx, my, mth, ux, uy = fixed(sensors, "lidar rays", lambda: (
+            [sensor.index for sensor in sensors], *np.array([sensor.mount for sensor in sensors]).T,
+            np.stack([sensor._ux for sensor in sensors]), np.stack([sensor._uy for sensor in sensors])))
+        poses = frame.poses
+        x, y, th = np.array([poses[i] for i in index]).T
+        c = np.array([math.cos(a) for a in th.tolist()])
+        s = np.array([math.sin(a) for a in th.tolist()])
+        ox = x + c * mx - s * my
+        oy = y + s * mx + c * my
+        heading = (th + mth).tolist()
+        c = np.array([math.cos(a) for a in heading])[:, None]
+        s = np.array([math.sin(a) for a in heading])[:, None]
+        dirs = np.empty(ux.shape + (2,))
+        np.subtract(c * ux, s * uy, out=dirs[:, :, 0])
+        np.add(s * ux, c * uy, out=dirs[:, :, 1])
+        return np.column_stack([ox, oy]), dirs.reshape(-1, 2)
+
+    @classmethod
+    def measure_rows(cls, sensors: Sequence["RangeSensor"], hits: Any) -> np.ndarray:
+        return hits.ranges.reshape(len(sensors), -1)
+
+    def make_reading(self, ranges: np.ndarray) -> Scan:
+        return Scan(ranges, self.angle_min, self.angle_increment, self.range_min, self.range_max)
 
 
 # --------------------------------------------------------------------------------------------
@@ -187,6 +283,8 @@ class Sonar(RangeSensor):
         self.offsets = np.linspace(-half, half, n) if n > 1 else np.zeros(1)
         self.cos_max_incidence = math.cos(params["max_incidence"])
         self.ring_radius = params["ring_radius"]
+        self.range_count = len(self.angles)
+        self.ray_count = self.range_count * n
 
     def rays(self, frame: Any) -> tuple[np.ndarray, np.ndarray]:
         x, y, th = self.mount_pose(frame)
@@ -199,16 +297,15 @@ class Sonar(RangeSensor):
         self._angles = angles   # for the incidence test of the sample these rays serve
         return origins, np.column_stack([np.cos(angles), np.sin(angles)])
 
-    def sample(self, frame: Any) -> Range:
-        hits = frame.hits(self)
-        angles = self._angles
-        heads = self.angles
-        n = len(self.offsets)
+    def measure(self, hits: Any) -> np.ndarray:
+        angles = self._angles      # of the rays() these hits are of
         # incidence: angle between the reversed ray and the surface normal
         cos_inc = -(np.cos(angles) * hits.normals[:, 0] + np.sin(angles) * hits.normals[:, 1])
         echo = np.where(cos_inc >= self.cos_max_incidence - 1e-12, hits.ranges, np.inf)
-        nearest = echo.reshape(len(heads), n).min(axis=1)
-        return Range(self.finish(nearest), self.mount[2] + self.angles, self.range_min, self.range_max)
+        return echo.reshape(len(self.angles), len(self.offsets)).min(axis=1)
+
+    def make_reading(self, ranges: np.ndarray) -> Range:
+        return Range(ranges, self.mount[2] + self.angles, self.range_min, self.range_max)
 
 
 # --------------------------------------------------------------------------------------------
@@ -330,9 +427,11 @@ class IR(RangeSensor):
         angle = np.array([th + self.servo.angle])
         return np.array([x, y]), np.column_stack([np.cos(angle), np.sin(angle)])
 
-    def sample(self, frame: Any) -> Range:
-        hits = frame.hits(self)
-        d = apply_range_noise(hits.ranges, self.noise, self.rng)
+    @classmethod
+    def limit_rows(cls, sensors: Sequence["RangeSensor"], out: np.ndarray) -> np.ndarray:
+        return out      # the limits depend on the output: make_reading() applies them
+
+    def make_reading(self, d: np.ndarray) -> Range:
         body_angle = np.array([self.mount[2] + self.servo.angle])
         if self.params["output"] == "voltage":
             v = self.voltage(np.maximum(d, 0.0))

@@ -123,6 +123,35 @@ class RayCaster:
         return self._run(ox, oy, d, _per_ray(max_range, n, np.float64), _per_ray(exclude_robot, n, np.int64),
                          np.array([0, n], dtype=np.int64), fans, dyn, np.inf if fan else FAN_REACH)
 
+    def cast_scans(self, origins: Any, directions: Any, rays: int, max_range: Any, exclude_robot: Any,
+                   dynamic: Dynamic) -> RayHits:
+        """``S`` casts of ``rays`` rays each (one sensor sample each) in one kernel call: rows
+        ``k * rays:(k + 1) * rays`` of the result are cast ``k``'s, bit for bit what
+        :meth:`cast` gives it alone.
+
+        Args:
+            origins: ``(S, 2)``, one origin per cast (a scan, swept when it has at least
+                ``FAN_MIN`` rays), or ``(S * rays, 2)``, one per ray.
+            directions: ``(S * rays, 2)``, cast after cast.
+            rays: rays per cast.
+            max_range, exclude_robot: ``(S,)``, per cast.
+            dynamic: the moving geometry to see.
+        """
+        d = np.asarray(directions, dtype=np.float64).reshape(-1, 2)
+        o = np.asarray(origins, dtype=np.float64).reshape(-1, 2)
+        n = len(d)
+        count = n // rays
+        single = len(o) == count
+        if single:
+            ox, oy = np.repeat(o[:, 0], rays), np.repeat(o[:, 1], rays)
+        else:
+            ox, oy = np.ascontiguousarray(o[:, 0]), np.ascontiguousarray(o[:, 1])
+        tmax = np.repeat(np.asarray(max_range, dtype=np.float64), rays)
+        excl = np.repeat(np.asarray(exclude_robot, dtype=np.int64), rays)
+        bounds = np.arange(0, n + 1, rays, dtype=np.int64)
+        fans = np.full(count, single and rays >= FAN_MIN)
+        return self._run(ox, oy, d, tmax, excl, bounds, fans, dynamic, FAN_REACH)
+
     def cast_many(self, casts: Sequence[tuple[Any, Any, float, int]], dynamic: Dynamic) -> list[RayHits]:
         """Many casts in few calls: ``casts[k]`` is ``(origin or origins, directions,
         max_range, exclude_robot)``; returns each cast's :class:`RayHits`, bit for bit what
@@ -164,8 +193,6 @@ class RayCaster:
     def _run(self, ox, oy, d, tmax, excl, bounds, fans, dyn: Dynamic, reach_max: float) -> RayHits:
         n = len(d)
         d0, d1 = d[:, 0], d[:, 1]
-        norm = np.hypot(d0, d1)
-        dx, dy = d0 / norm, d1 / norm
         if self.backend == "numba":
             t = np.empty(n)
             prim = np.empty(n, dtype=np.int64)
@@ -176,12 +203,14 @@ class RayCaster:
             ids = np.empty(n, dtype=np.int64)
             g = self._grid
             dg = dyn.grid if dyn.grid is not None else _NO_GRID
-            _nb_cast(ox, oy, dx, dy, tmax, excl, self.segments, self.circles,
+            _nb_cast(ox, oy, d0, d1, tmax, excl, self.segments, self.circles,
                      g.start, g.split, g.items, g.gx0, g.gy0, g.h, g.nx, g.ny,
                      dyn.seg, dyn.seg_kind, dyn.seg_id, dyn.circ, dyn.circ_kind, dyn.circ_id,
                      dyn.grid is not None, dg.start, dg.split, dg.items, dg.gx0, dg.gy0, dg.h, dg.nx, dg.ny,
                      bounds, fans, float(reach_max), t, prim, pid, points, normals, kinds, ids)
             return RayHits(t, points, normals, kinds, ids, prim, pid)
+        norm = np.hypot(d0, d1)
+        dx, dy = d0 / norm, d1 / norm
         parts = [self._cast_numpy(ox[a:b], oy[a:b], dx[a:b], dy[a:b], tmax[a:b], excl[a:b], dyn)
                  for a, b in zip(bounds[:-1].tolist(), bounds[1:].tolist())]   # each cast culled to its box
         t, prim, pid = (np.concatenate(v) for v in zip(*parts)) if len(parts) > 1 else parts[0]

@@ -555,13 +555,20 @@ if HAVE_NUMBA:
         return True
 
     @_jit
-    def _nb_cast(ox, oy, dx, dy, tmax, excl,
+    def _nb_cast(ox, oy, rx, ry, tmax, excl,
                  seg, circ, start, split, items, gx0, gy0, h, nx, ny,
                  dseg, dseg_kind, dseg_id, dcirc, dcirc_kind, dcirc_id,
                  indexed, dstart, dsplit, ditems, dgx0, dgy0, dh, dnx, dny, bounds, fans, reach_max,
                  out_t, out_p, out_i, out_pt, out_n, out_kind, out_id):
         """Nearest hits of a batch of casts: cast ``s`` is rays ``bounds[s]:bounds[s + 1]``,
-        swept from its one origin when ``fans[s]``, else marched ray by ray."""
+        swept from its one origin when ``fans[s]``, else marched ray by ray. ``(rx, ry)`` are
+        the rays' directions, normalised here as the numpy backend does (``d / hypot(d)``)."""
+        dx = np.empty(rx.shape[0])
+        dy = np.empty(rx.shape[0])
+        for r in range(rx.shape[0]):
+            norm = np.hypot(rx[r], ry[r])
+            dx[r] = rx[r] / norm
+            dy[r] = ry[r] / norm
         out_t[:] = np.inf
         out_p[:] = -1
         out_i[:] = -1
