@@ -13,6 +13,9 @@ same 150 boxes and 100 disks rasterised at P x P pixels). For each, best of ``--
 - **bitmap**: ``map`` (the image read and thresholded), ``check``, ``build`` and ``total``
   (``arena.load``), ``occupancy()`` (the map's own grid), against ``decode`` (PIL decoding the
   image alone) and ``union`` (the old placement check's union of the map's rectangles).
+- ``gc on CPU``: the same load's CPU time with Python's cyclic garbage collector running
+  throughout (as loading did before ``arena.load`` paused it): the same process, the same
+  text, so ``gc on CPU / total CPU`` is what the pause saves.
 - ``total CPU``: the process's CPU time of the total, least of the repeats: on a shared
   machine about what the load takes on an unloaded core.
 
@@ -98,8 +101,9 @@ def run_obstacles(count: int, kind: str, repeat: int) -> dict[str, Any]:
     union, _ = best(lambda: old_placement(spec), 1)
     build, _ = best(lambda: Simulation(spec), repeat)
     total, _ = best(lambda: arena.load_text(text, file=file), repeat, "total")
+    best(lambda: Simulation(scenario_mod.load_scenario_text(text, file=file)), repeat, "gc on")
     return {"what": f"{count:,} {kind}s", "parse": parse, "read": read, "check": check, "place": place,
-            "union": union, "build": build, "total": total, "cpu": CPU["total"]}
+            "union": union, "build": build, "total": total, "cpu": CPU["total"], "gc_on": CPU["gc on"]}
 
 
 def run_bitmap(px: int, repeat: int) -> dict[str, Any]:
@@ -139,9 +143,10 @@ def main() -> None:
     rows = [run_obstacles(args.obstacles, kind, args.repeat) for kind in ("rect", "circle")]
     print(f"obstacles in a {SIZE:g} x {SIZE:g} m world, best of {args.repeat} [s]")
     print_table(("world", "CSafeLoader parse", "read", "check", "of it: place", "old union check", "build",
-                 "total", "total CPU", "total / parse", "union / place"),
+                 "total", "total CPU", "gc on CPU", "total / parse", "union / place"),
                 [(r["what"], f"{r['parse']:.2f}", f"{r['read']:.2f}", f"{r['check']:.2f}", f"{r['place']:.3f}",
-                  f"{r['union']:.2f}", f"{r['build']:.2f}", f"{r['total']:.2f}", f"{r['cpu']:.2f}", f"{r['total'] / r['parse']:.1f}",
+                  f"{r['union']:.2f}", f"{r['build']:.2f}", f"{r['total']:.2f}", f"{r['cpu']:.2f}", f"{r['gc_on']:.2f}",
+                  f"{r['total'] / r['parse']:.1f}",
                   f"{r['union'] / max(r['place'], 1e-9):.0f}") for r in rows])
     print()
     b = run_bitmap(args.bitmap, args.repeat)

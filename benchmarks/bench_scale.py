@@ -171,18 +171,20 @@ def scan_origins(world: Any, n: int = 40, seed: int = 3) -> np.ndarray:
     return np.array(out)
 
 
-def rays_per_s(caster: RayCaster, pts: np.ndarray, min_time: float) -> float:
+def rays_per_s(caster: RayCaster, pts: np.ndarray, min_time: float) -> tuple[float, float]:
+    """Rays/s of 360-beam scans from ``pts``, by the wall clock and by the process's CPU
+    time (on a shared machine about an unloaded core's rate)."""
     ang = -math.pi + 2 * math.pi * np.arange(BEAMS) / BEAMS
     d = np.column_stack([np.cos(ang), np.sin(ang)])
     caster.cast(pts[0], d, RANGE)
-    n, t0 = 0, time.perf_counter()
+    n, t0, c0 = 0, time.perf_counter(), time.process_time()
     while True:
         for p in pts:
             caster.cast(p, d, RANGE)
         n += len(pts)
         wall = time.perf_counter() - t0
         if wall >= min_time:
-            return n * BEAMS / wall
+            return n * BEAMS / wall, n * BEAMS / max(time.process_time() - c0, 1e-9)
 
 
 def run_obstacles(counts: tuple[int, ...], min_time: float) -> list[dict[str, Any]]:
@@ -197,14 +199,14 @@ def run_obstacles(counts: tuple[int, ...], min_time: float) -> list[dict[str, An
             t0 = time.perf_counter()
             caster = raycaster(sim.world)
             build = time.perf_counter() - t0
-            rate = rays_per_s(caster, scan_origins(sim.world), min_time)
-            rows.append({"count": count, "kind": kind, "load": load, "build": build, "rays": rate})
+            rate, cpu = rays_per_s(caster, scan_origins(sim.world), min_time)
+            rows.append({"count": count, "kind": kind, "load": load, "build": build, "rays": rate, "rays_cpu": cpu})
             print(f"  {count:6d} {kind:6s}  load {load:7.2f} s  caster build {build * 1e3:7.1f} ms  "
-                  f"{rate / 1e6:7.3f} M rays/s", flush=True)
+                  f"{rate / 1e6:7.3f} M rays/s ({cpu / 1e6:.3f} by CPU time)", flush=True)
     print()
-    print_table(("obstacles", "kind", "load s", "caster build ms", "M rays/s"),
+    print_table(("obstacles", "kind", "load s", "caster build ms", "M rays/s", "M rays/s (CPU)"),
                 [(f"{r['count']:,}", r["kind"], f"{r['load']:.2f}", f"{r['build'] * 1e3:.1f}",
-                  f"{r['rays'] / 1e6:.3f}") for r in rows])
+                  f"{r['rays'] / 1e6:.3f}", f"{r['rays_cpu'] / 1e6:.3f}") for r in rows])
     return rows
 
 
@@ -256,7 +258,7 @@ def run_bitmap(sizes: tuple[int, ...], min_time: float) -> list[dict[str, Any]]:
             t0 = time.perf_counter()
             caster = raycaster(sim.world)
             build = time.perf_counter() - t0
-            rate = rays_per_s(caster, scan_origins(sim.world), min_time)
+            rate, _ = rays_per_s(caster, scan_origins(sim.world), min_time)
             rows.append({"px": px, "load": load, "occupancy": occ, "build": build, "rays": rate,
                          "segments": int(sim.world.static_segments.shape[0])})
             print(f"  {px:5d}^2 px  load {load:7.2f} s  occupancy() {occ:8.3f} s  caster build {build * 1e3:8.1f} ms  "

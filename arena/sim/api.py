@@ -2,13 +2,30 @@
 
 from __future__ import annotations
 
+import gc
+from contextlib import contextmanager
 from pathlib import Path
-from typing import Any
+from typing import Any, Iterator
 
 from ..config.scenario import ScenarioSpec, load_scenario, load_scenario_text, scenario_from_dict
 from .simulation import Simulation
 
 __all__ = ["load", "load_text"]
+
+
+@contextmanager
+def _gc_paused() -> Iterator[None]:
+    """No cyclic garbage collection while a scenario loads: reading and checking a large
+    file makes hundreds of thousands of objects that all live on, and every full collection
+    on the way walks them all again (half of the loading time of 10,000 obstacles). Nothing
+    loaded depends on it; the collector runs again as soon as the load ends."""
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_enabled:
+            gc.enable()
 
 
 def _is_yaml_text(text: str) -> bool:
@@ -39,6 +56,12 @@ def load(source: str | Path | dict[str, Any] | ScenarioSpec, seed: int | None = 
     >>> round(sim.run().robots["r1"].final_pose[0], 1)
     1.4
     """
+    with _gc_paused():
+        return _load(source, seed, overrides, wall_limit, controllers)
+
+
+def _load(source: Any, seed: int | None, overrides: dict[str, Any] | None, wall_limit: float | None,
+          controllers: bool) -> Simulation:
     if isinstance(source, ScenarioSpec):
         if overrides:
             raise TypeError("overrides apply when a scenario is read: give load() the file, text or dict")
@@ -56,4 +79,5 @@ def load(source: str | Path | dict[str, Any] | ScenarioSpec, seed: int | None = 
 def load_text(text: str, seed: int | None = None, overrides: dict[str, Any] | None = None,
               file: str = "<string>") -> Simulation:
     """Like :func:`load` for YAML text."""
-    return Simulation(load_scenario_text(text, overrides, file=file), seed)
+    with _gc_paused():
+        return Simulation(load_scenario_text(text, overrides, file=file), seed)
