@@ -1,5 +1,7 @@
 """A new drive and a new obstacle shape are one module each: written outside the package,
-registered by their decorators, they load from YAML, run, draw, and write back.
+registered by their decorators, they load from YAML, run, draw, and write back; the shape's
+own ``generate_rank`` and ``random`` let ``world.generate`` draw it, and a world that does
+not ask for it is generated as before.
 
 The plugins live in a file of their own and run in a child process, so the registries of
 this test session stay as they are.
@@ -11,6 +13,9 @@ import subprocess
 import sys
 import textwrap
 from pathlib import Path
+
+from arena.config import load_scenario_text
+from arena.config.generate import place_obstacles
 
 REPO = Path(__file__).resolve().parent.parent
 
@@ -74,6 +79,12 @@ class Ngon(Shape):
 
     def centred(self):
         return self.center, Ngon((0.0, 0.0), self.radius, self.sides)
+
+    generate_rank = 10      # after the built-in kinds
+
+    @classmethod
+    def random(cls, draw):
+        return cls(draw.center, draw.size / 2.0, int(draw.rng.integers(3, 9)))
 '''
 
 SCENARIO = """
@@ -90,7 +101,20 @@ robots:
     controller: {class: "controllers.basic_motion:Constant", params: {v: 0.5}}
 """
 
-CHECK = """
+GENERATED = """
+world:
+  size: [6, 4]
+  generate: {count: 8, shapes: SHAPES, size: [0.3, 0.8]}
+robots:
+  - {pose: [1, 1, 0], goal: [5, 3], model: {shape: {type: circle, radius: 0.2},
+     drive: {type: differential, wheel_radius: 0.05, axle_half_length: 0.1}}}
+"""
+#: a mix of the built-in kinds only, generated in the child (with the plugin) and here (without)
+BUILT_IN = GENERATED.replace("SHAPES", "{rect: 2, circle: 1, polygon: 1, line: 1}")
+#: the new kind beside a built-in one
+MIXED = GENERATED.replace("SHAPES", "{rect: 1, ngon: 2}")
+
+CHECK = f"""
 import sys
 sys.path.insert(0, sys.argv[1])
 import plugins  # noqa: F401  (registers the drive and the shape)
@@ -110,7 +134,15 @@ canvas = RecordingCanvas()
 Scene(sim).draw(canvas)
 assert any(c.kind == "polygon" and len(c.args[0]) == 5 for c in canvas.calls)
 assert load_scenario_text(scenario_to_yaml(spec)) == spec
+
+from arena.config.generate import generated_kinds, place_obstacles
+assert generated_kinds() == ("rect", "circle", "polygon", "line", "ngon"), generated_kinds()
+mixed = load_scenario_text({MIXED!r})
+kinds = {{s.type_name for seed in range(5) for s in place_obstacles(mixed.world, mixed.robots, seed)}}
+assert kinds == {{"rect", "ngon"}}, kinds
+built_in = load_scenario_text({BUILT_IN!r})
 print("ok", round(robot.final_pose[0], 3))
+print(repr([place_obstacles(built_in.world, built_in.robots, seed) for seed in range(5)]))
 """
 
 
@@ -122,3 +154,6 @@ def test_a_new_drive_and_a_new_shape_are_one_module_each(tmp_path):
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.startswith("ok")
+    built_in = load_scenario_text(BUILT_IN)
+    same = repr([place_obstacles(built_in.world, built_in.robots, seed) for seed in range(5)])
+    assert proc.stdout.splitlines()[1] == same      # the new kind changed no other world

@@ -18,9 +18,15 @@ region, at least ``gap`` from the obstacles placed before it, and clear by ``cle
 every robot's disc at its start and at its goals and of every moving obstacle where it
 starts; it is drawn again otherwise, up to ``attempts`` times, then left out (the run's
 ``generated`` event says how many were placed). So a generated world never has a robot
-inside an obstacle, and the same seed gives the same world. Rectangles have a side of the
-drawn size and a second side drawn likewise; circles that diameter; polygons are convex,
-3 to 7 corners on a circle of that diameter; lines one or two segments of that total length.
+inside an obstacle, and the same seed gives the same world.
+
+The generator draws the kind, the centre, the extent and the heading; the shape class of the
+kind draws the rest (a :class:`Draw` hands it all of that and the stream) in its classmethod
+``random``: rectangles have a side of the drawn size and a second side drawn likewise;
+circles that diameter; polygons are convex, 3 to 7 corners on a circle of that diameter;
+lines one or two segments of that total length. The kinds it can draw are the registered
+shapes with a ``generate_rank`` (:func:`generated_kinds`); so a new shape that should be
+generated says so in its own module, and nothing here changes.
 
 >>> from arena.config import load_scenario_text
 >>> spec = load_scenario_text('''
@@ -49,22 +55,32 @@ from .registry import SHAPES
 from .schema import Ctx, Field, Mapping, Number, Vec
 from .specs import Build, Source, spec_dict
 
-__all__ = ["GenerateSpec", "GENERATE_SCHEMA", "place_obstacles", "KINDS", "GENERATE_STREAM"]
+__all__ = ["GenerateSpec", "GENERATE_SCHEMA", "Draw", "generated_kinds", "place_obstacles", "GENERATE_STREAM"]
 
-#: the kinds of obstacle the generator draws
-KINDS = ("rect", "circle", "polygon", "line")
 #: the spawn key of the generator's random stream under the run's seed
 GENERATE_STREAM = 2**31 - 2
+
+
+def generated_kinds() -> tuple[str, ...]:
+    """The shape types the generator draws: the registered shapes whose class has a
+    ``generate_rank``, lowest rank first (the order a weighted draw lays the kinds out in, so
+    part of every generated world; ties go by name).
+
+    >>> generated_kinds()
+    ('rect', 'circle', 'polygon', 'line')
+    """
+    ranks = {name: getattr(SHAPES.get(name), "generate_rank", None) for name in SHAPES.names()}
+    return tuple(name for _, name in sorted((r, name) for name, r in ranks.items() if r is not None))
 
 
 def _check(out: dict, ctx: Ctx) -> None:
     lo, hi = out["size"]
     if lo > hi:
         raise ctx.child("size", {}).error("size must be [min, max] with min <= max", [lo, hi])
-    weights = out["shapes"]
+    weights, kinds = out["shapes"], generated_kinds()
     for name, w in weights.items():
-        if name not in KINDS:
-            raise ctx.child("shapes", {}).error(f"unknown shape {name!r}; the generator draws: {', '.join(KINDS)}")
+        if name not in kinds:
+            raise ctx.child("shapes", {}).error(f"unknown shape {name!r}; the generator draws: {', '.join(kinds)}")
         Number(ge=0).check(w, ctx.child("shapes", {}).child(name, {}))
     if not any(w > 0 for w in weights.values()):
         raise ctx.child("shapes", {}).error("at least one shape needs a weight above 0")
@@ -74,7 +90,7 @@ def _check(out: dict, ctx: Ctx) -> None:
 
 
 class _Weights(Mapping):
-    """``{kind: weight}`` with any of :data:`KINDS` as keys (checked in ``_check``)."""
+    """``{kind: weight}`` with any of :func:`generated_kinds` as keys (checked in ``_check``)."""
 
     def __init__(self) -> None:
         super().__init__({}, name="shapes")
@@ -87,7 +103,8 @@ class _Weights(Mapping):
 
 _FIELDS = {
     "count": Field(Number(integer=True, ge=0, le=10_000), doc="obstacles to place (as many as a world may have)"),
-    "shapes": Field(_Weights(), {"rect": 1.0, "circle": 1.0}, "relative weights of rect, circle, polygon, line"),
+    "shapes": Field(_Weights(), {"rect": 1.0, "circle": 1.0},
+                    "relative weights of the shape kinds (rect, circle, polygon, line)"),
     "size": Field(Vec(2, Number(ge="1 mm", le="1 km")), (0.3, 1.0), "[min, max] m: each obstacle's extent"),
     "region": Field(Vec(4), None, "[x0, y0, x1, y1] m: where they go; default the world"),
     "clearance": Field(Number(ge=0, le="1 km"), 0.3, "[m] kept free around each robot's start and goals"),
@@ -136,32 +153,41 @@ GENERATE_SCHEMA = Build(Mapping(_FIELDS, name="generate", check_extra=_check), G
 
 # drawing ----------------------------------------------------------------------------------------
 
-def _draw_shape(kind: str, rng: np.random.Generator, lo: float, hi: float, cx: float, cy: float,
+@dataclass(frozen=True)
+class Draw:
+    """One obstacle being generated: what the generator drew for it, and the stream a shape's
+    ``random(draw)`` draws the rest from. What a shape draws, and in which order, is part of
+    every world generated with its kind: change it and those worlds change.
+
+    >>> d = Draw(np.random.default_rng(0), (1.0, 2.0), 0.5, 0.0, (0.3, 0.8), 0.1)
+    >>> 0.3 <= d.another_size() <= 0.8
+    True
+    """
+
+    rng: np.random.Generator
+    #: [m] where the obstacle goes
+    center: tuple[float, float]
+    #: [m] its extent, drawn from ``size_range`` (a side, a diameter, a length)
+    size: float
+    #: [rad] its heading, drawn from [0, pi)
+    heading: float
+    #: [m] the section's ``size``: [min, max] extent
+    size_range: tuple[float, float]
+    #: [m] the section's ``thickness`` (of lines)
+    thickness: float
+
+    def another_size(self) -> float:
+        """A second extent drawn from ``size_range`` (a rectangle's other side)."""
+        lo, hi = self.size_range
+        return float(self.rng.uniform(lo, hi))
+
+
+def _draw_shape(cls: Any, rng: np.random.Generator, lo: float, hi: float, cx: float, cy: float,
                 thickness: float) -> Any:
+    # extent, then heading, then whatever the kind draws: this order is every generated world's
     s = float(rng.uniform(lo, hi))
     heading = float(rng.uniform(0.0, math.pi))
-    if kind == "circle":
-        return SHAPES.get("circle").from_config({"center": (cx, cy), "radius": s / 2.0})
-    if kind == "rect":
-        return SHAPES.get("rect").from_config({"center": (cx, cy), "size": (s, float(rng.uniform(lo, hi))),
-                                               "heading": heading})
-    if kind == "polygon":
-        n = int(rng.integers(3, 8))
-        # corners at sorted angles, no two more than a half-turn apart, so the polygon is
-        # convex, holds its centre and has an area
-        gaps = rng.uniform(0.2, 1.0, n)
-        angles = heading + np.cumsum(gaps / gaps.sum() * 2.0 * math.pi)
-        pts = [(cx + s / 2.0 * math.cos(a), cy + s / 2.0 * math.sin(a)) for a in angles.tolist()]
-        return SHAPES.get("polygon").from_config({"points": pts})
-    # a line: one straight segment, or two with a bend of up to 90 degrees
-    if rng.random() < 0.5:
-        d = (math.cos(heading) * s / 2.0, math.sin(heading) * s / 2.0)
-        pts = [(cx - d[0], cy - d[1]), (cx + d[0], cy + d[1])]
-    else:
-        bend = heading + float(rng.uniform(-math.pi / 2, math.pi / 2))
-        pts = [(cx - math.cos(heading) * s / 2.0, cy - math.sin(heading) * s / 2.0), (cx, cy),
-               (cx + math.cos(bend) * s / 2.0, cy + math.sin(bend) * s / 2.0)]
-    return SHAPES.get("line").from_config({"points": pts, "thickness": thickness})
+    return cls.random(Draw(rng, (cx, cy), s, heading, (lo, hi), float(thickness)))
 
 
 def _keep_out(world: Any, robots: Sequence[Any], clearance: float) -> Any:
@@ -195,8 +221,9 @@ def place_obstacles(world: Any, robots: Sequence[Any], seed: int) -> list[Any]:
     shapely.prepare(inside)
     blocked = _keep_out(world, robots, gen.clearance)
     shapely.prepare(blocked)
-    kinds = [k for k in KINDS if gen.shapes.get(k, 0.0) > 0.0]
-    weights = np.array([gen.shapes[k] for k in kinds], dtype=np.float64)
+    names = [k for k in generated_kinds() if gen.shapes.get(k, 0.0) > 0.0]
+    kinds = [SHAPES.get(k) for k in names]
+    weights = np.array([gen.shapes[k] for k in names], dtype=np.float64)
     cumulative = np.cumsum(weights / weights.sum())
     lo, hi = gen.size
     placed: list[Any] = []

@@ -6,7 +6,8 @@ shape is the same shape in its body frame, centred on the body origin, so it has
 ``center`` or ``heading_deg`` (:class:`arena.config.scenario.ShapeOf`). The physics (pymunk shapes, moment of
 inertia), the ray casters (exact circles, polygon edges), the zone test, the free-space
 checks (shapely geometry) and the pictures (:meth:`Shape.draw`) all ask the shape, so a new
-shape is one new module and no other code tests a shape's ``type``.
+shape is one new module and no other code tests a shape's ``type``. A shape that a world's
+``generate:`` section may draw sets :attr:`Shape.generate_rank` and :meth:`Shape.random`.
 
 >>> from arena.shapes import Circle, Polygon
 >>> square = Polygon(((1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)))
@@ -29,6 +30,7 @@ import shapely
 from shapely.geometry import Point
 from shapely.geometry import Polygon as ShapelyPolygon
 
+from ..config.generate import Draw
 from ..geometry import body_to_world_array, polygon_rings
 
 __all__ = ["Shape", "convex_pieces"]
@@ -50,12 +52,24 @@ class Shape:
     """
 
     type_name: ClassVar[str] = "shape"
+    #: where ``world.generate`` puts this kind among the kinds it draws (lowest first, the
+    #: order a weighted draw lays them out in: rect 0, circle 1, polygon 2, line 3; a new
+    #: kind takes a free rank, which changes no world that does not ask for it); None: the
+    #: generator does not draw it (:mod:`arena.config.generate`)
+    generate_rank: ClassVar[int | None] = None
 
     # construction ---------------------------------------------------------------------------
     @classmethod
     def from_config(cls, cfg: dict[str, Any]) -> "Shape":
         """The shape of a validated mapping (the keys of its schema, angles in radians)."""
         raise NotImplementedError
+
+    @classmethod
+    def random(cls, draw: Draw) -> "Shape":
+        """A shape of this kind for ``world.generate``: centred at ``draw.center``, of extent
+        ``draw.size``, turned by ``draw.heading``, drawing anything else it needs from
+        ``draw.rng`` (the order of those draws is part of every world generated with it)."""
+        raise NotImplementedError(f"the generator does not draw {cls.type_name} shapes")
 
     def to_dict(self) -> dict[str, Any]:
         """The shape's YAML keys (``type`` first; angles in degrees, as in the files)."""

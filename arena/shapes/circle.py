@@ -10,6 +10,7 @@ import shapely
 from shapely.geometry import Point
 from shapely.geometry import Polygon as ShapelyPolygon
 
+from ..config.generate import Draw
 from ..config.registry import SHAPES
 from ..config.schema import Field, Mapping, Number, Vec
 from .base import Shape
@@ -35,6 +36,13 @@ class Circle(Shape):
 
     center: tuple[float, float]
     radius: float
+
+    generate_rank = 1
+
+    @classmethod
+    def random(cls, draw: Draw) -> "Circle":
+        """A circle of diameter ``draw.size`` (no more draws)."""
+        return cls(draw.center, draw.size / 2.0)
 
     @classmethod
     def from_config(cls, cfg: dict[str, Any]) -> "Circle":

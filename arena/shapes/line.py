@@ -15,6 +15,7 @@ walls too.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -22,6 +23,7 @@ import numpy as np
 from shapely.geometry import LineString
 from shapely.geometry import Polygon as ShapelyPolygon
 
+from ..config.generate import Draw
 from ..config.registry import SHAPES
 from ..config.schema import Ctx, Field, ListOf, Mapping, Number, Vec
 from .base import Shape
@@ -55,6 +57,23 @@ class Line(Shape):
 
     path: tuple[tuple[float, float], ...]
     thickness: float = 0.1
+
+    generate_rank = 3
+
+    @classmethod
+    def random(cls, draw: Draw) -> "Line":
+        """A wall ``draw.thickness`` wide and ``draw.size`` long through ``draw.center`` along
+        ``draw.heading``: one straight segment, or (even odds) two with a bend of up to 90
+        degrees at the centre."""
+        rng, (cx, cy), s, heading = draw.rng, draw.center, draw.size, draw.heading
+        if rng.random() < 0.5:
+            d = (math.cos(heading) * s / 2.0, math.sin(heading) * s / 2.0)
+            pts = ((cx - d[0], cy - d[1]), (cx + d[0], cy + d[1]))
+        else:
+            bend = heading + float(rng.uniform(-math.pi / 2, math.pi / 2))
+            pts = ((cx - math.cos(heading) * s / 2.0, cy - math.sin(heading) * s / 2.0), (cx, cy),
+                   (cx + math.cos(bend) * s / 2.0, cy + math.sin(bend) * s / 2.0))
+        return cls(pts, draw.thickness)
 
     @classmethod
     def from_config(cls, cfg: dict[str, Any]) -> "Line":

@@ -6,8 +6,10 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
 from shapely.geometry import Polygon as ShapelyPolygon
 
+from ..config.generate import Draw
 from ..config.registry import SHAPES
 from ..config.schema import Ctx, Field, ListOf, Mapping, Vec
 from .base import Shape
@@ -49,6 +51,20 @@ class Polygon(Shape):
     """
 
     corners: tuple[tuple[float, float], ...]
+
+    generate_rank = 2
+
+    @classmethod
+    def random(cls, draw: Draw) -> "Polygon":
+        """A convex polygon of 3 to 7 corners on the circle of diameter ``draw.size``, the
+        first ``draw.heading`` plus a random share of a turn."""
+        rng, (cx, cy), r = draw.rng, draw.center, draw.size / 2.0
+        n = int(rng.integers(3, 8))
+        # corners at sorted angles, no two more than a half-turn apart, so the polygon is
+        # convex, holds its centre and has an area
+        gaps = rng.uniform(0.2, 1.0, n)
+        angles = draw.heading + np.cumsum(gaps / gaps.sum() * 2.0 * math.pi)
+        return cls(tuple((cx + r * math.cos(a), cy + r * math.sin(a)) for a in angles.tolist()))
 
     @classmethod
     def from_config(cls, cfg: dict[str, Any]) -> "Polygon":

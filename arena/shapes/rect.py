@@ -10,6 +10,7 @@ from typing import Any, Callable
 import numpy as np
 from shapely.geometry import Polygon as ShapelyPolygon
 
+from ..config.generate import Draw
 from ..config.registry import SHAPES
 from ..config.schema import Field, Mapping, Number, Vec, angle_deg
 from .base import Shape
@@ -37,6 +38,14 @@ class Rect(Shape):
     center: tuple[float, float]
     size: tuple[float, float]
     heading: float = 0.0
+
+    generate_rank = 0
+
+    @classmethod
+    def random(cls, draw: Draw) -> "Rect":
+        """A rectangle of sides ``draw.size`` and a second extent drawn likewise, turned by
+        ``draw.heading``."""
+        return cls(draw.center, (draw.size, draw.another_size()), draw.heading)
 
     @classmethod
     def from_config(cls, cfg: dict[str, Any]) -> "Rect":
