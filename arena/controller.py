@@ -103,23 +103,72 @@ class RobotInfo:
 class Observation:
     """What a controller sees at one step: time, goal, its sensors' latest readings by
     sensor name (``obs["lidar"]``) and its drive's state (``obs.drive``: wheel speeds,
-    steering angles, ...)."""
+    steering angles, ...).
 
-    __slots__ = ("t", "goal", "readings", "robot", "drive")
+    The simulation builds it lazily (:meth:`lazy`): the readings dict and the drive state
+    are made when the controller first reads them, so a controller that reads neither (or
+    is not called this step) costs nothing for them; both are the values of the moment
+    the observation was made.
+
+    >>> obs = Observation(1.5, (2.0, 0.0), {"bump": (False,)}, "r1")
+    >>> obs["bump"], "lidar" in obs, obs.drive
+    ((False,), False, {})
+    """
+
+    __slots__ = ("t", "goal", "robot", "_readings", "_drive", "_sensors", "_source")
 
     def __init__(self, t: float, goal: tuple[float, float] | None, readings: dict[str, Any], robot: str,
                  drive: dict[str, Any] | None = None) -> None:
-        self.t = t
-        self.goal = goal
-        self.readings = readings
-        self.robot = robot
-        self.drive = drive if drive is not None else {}
+        self.t, self.goal, self.robot = t, goal, robot
+        self._readings: dict[str, Any] | None = readings
+        self._drive: dict[str, Any] | None = drive if drive is not None else {}
+        self._sensors = self._source = None
+
+    @classmethod
+    def lazy(cls, t: float, goal: tuple[float, float] | None, robot: str, sensors: Any, drive: Any) -> "Observation":
+        """An observation whose readings (``{s.name: s.reading for s in sensors}``) and drive
+        state (``drive.state()``) are built on first access. The caller guarantees that
+        neither changes while the observation can be read, or calls :meth:`freeze` first."""
+        obs = cls.__new__(cls)
+        obs.t, obs.goal, obs.robot = t, goal, robot
+        obs._readings = obs._drive = None
+        obs._sensors, obs._source = sensors, drive
+        return obs
+
+    @property
+    def readings(self) -> dict[str, Any]:
+        """Sensor name -> its latest reading."""
+        readings = self._readings
+        if readings is None:
+            readings = self._readings = {s.name: s.reading for s in self._sensors}
+        return readings
+
+    @readings.setter
+    def readings(self, value: dict[str, Any]) -> None:
+        self._readings = value
+
+    @property
+    def drive(self) -> dict[str, Any]:
+        """The drive's state (``wheel_speeds``, ``twist_feasible``, ``slip`` and the drive's own)."""
+        drive = self._drive
+        if drive is None:
+            drive = self._drive = self._source.state()
+        return drive
+
+    @drive.setter
+    def drive(self, value: dict[str, Any]) -> None:
+        self._drive = value
+
+    def freeze(self) -> None:
+        """Build what is still lazy now (the observation outlives the moment it shows)."""
+        self.readings, self.drive   # each property builds its part once
 
     def __getitem__(self, name: str) -> Any:
+        readings = self._readings if self._readings is not None else self.readings
         try:
-            return self.readings[name]
+            return readings[name]
         except KeyError:
-            raise KeyError(f"no sensor named {name!r}; available: {', '.join(self.readings)}") from None
+            raise KeyError(f"no sensor named {name!r}; available: {', '.join(readings)}") from None
 
     def __contains__(self, name: str) -> bool:
         return name in self.readings

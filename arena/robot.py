@@ -106,7 +106,6 @@ class Robot:
         self.collisions = 0
         self.error: str | None = None
         self.last_command: Any = None
-        self._last_xy = (self.start.x, self.start.y)
         self.last_finite_pose = (self.start.x, self.start.y, self.start.theta)
 
     @property
@@ -196,14 +195,8 @@ class Robot:
         self.drive.stop()
         self.apply_twist(0.0, 0.0, 0.0)
 
-    def track_path(self) -> None:
-        pose = self.pose
-        x, y = pose[0], pose[1]
-        self.path_length += math.hypot(x - self._last_xy[0], y - self._last_xy[1])
-        self._last_xy = (x, y)
-        self.last_finite_pose = pose
-
-    #: the pose at the end of the last step (finite: the simulation checks every pose it reads)
+    #: the pose at the end of the last step (finite: the simulation checks every pose it reads);
+    #: the robot's ``path_length`` grows by the distance from it to each new pose
     last_finite_pose: tuple[float, float, float]
 
     def sensor_specs(self) -> dict[str, SensorSpec]:

@@ -12,6 +12,9 @@ Prints, all measured in this run on this machine (nothing is asserted):
    ``World.occupancy()`` time and rays/s;
 5. **profile** (``--only profile``): where a step's time goes with 1000 lidar robots
    (cProfile, by category, and the costliest functions);
+6. **physics** (``--only physics``): the ceiling: bare pymunk ``space.step`` of the robots'
+   bodies with the default spatial index and with ``space.use_spatial_hash``, against
+   arena's step on the same bodies, scalar and batched (CPU time per step);
 4. **record**: one simulated hour of one robot with a 360-beam lidar at 10 Hz and
    ``record: {sensors: true}``, in a child process: run time, JSON writing time, file size
    and the child's peak resident memory after the run and after writing the JSON
@@ -62,8 +65,10 @@ TARGET_RTF = {(100, True): 25.0, (300, True): 5.0, (1000, True): 1.0, (1000, Fal
 
 
 # 1. robots ------------------------------------------------------------------------------------------
-def swarm_scenario(n: int, lidar: bool, n_boxes: int = 200, seed: int = 0) -> dict[str, Any]:
-    """``n`` robots on a square grid over the world; boxes where no robot's circle reaches."""
+def swarm_scenario(n: int, lidar: bool, n_boxes: int = 200, seed: int = 0,
+                   controller_rate: float | None = None) -> dict[str, Any]:
+    """``n`` robots on a square grid over the world; boxes where no robot's circle reaches;
+    ``controller_rate`` [Hz]: the controllers' rate (None: every step)."""
     rng = np.random.default_rng(seed)
     side = int(math.ceil(math.sqrt(n)))
     spacing = SIZE / side
@@ -81,7 +86,8 @@ def swarm_scenario(n: int, lidar: bool, n_boxes: int = 200, seed: int = 0) -> di
                       "heading_deg": float(rng.uniform(0, 180))})
     model = dict(MODEL, sensors=[LIDAR] if lidar else [])
     robots = [{"name": f"r{i}", "pose": [float(x), float(y), float(rng.uniform(-180, 180))], "model": model,
-               "controller": CONTROLLER} for i, (x, y) in enumerate(starts)]
+               "controller": CONTROLLER if controller_rate is None else dict(CONTROLLER, rate=controller_rate)}
+              for i, (x, y) in enumerate(starts)]
     return {"name": f"scale-{n}{'-lidar' if lidar else ''}", "seed": seed, "dt": 0.01, "max_time": 1e9,
             "world": {"size": [SIZE, SIZE], "obstacles": boxes}, "robots": robots}
 
@@ -98,9 +104,10 @@ def _timed(fn: Callable[[], None], chunk: int, min_time: float, max_steps: int) 
             return n, wall
 
 
-def bench_swarm(n: int, lidar: bool, min_time: float) -> dict[str, float]:
+def bench_swarm(n: int, lidar: bool, min_time: float, controller_rate: float | None = None) -> dict[str, float]:
     t0 = time.perf_counter()
-    sim = arena.load_text(yaml.safe_dump(swarm_scenario(n, lidar)), file=f"<scale-{n}>")
+    sim = arena.load_text(yaml.safe_dump(swarm_scenario(n, lidar, controller_rate=controller_rate)),
+                          file=f"<scale-{n}>")
     load = time.perf_counter() - t0
     for _ in range(20):   # warm-up: two lidar rounds (numba's compiled code is cached on disk)
         sim.step()
@@ -118,14 +125,16 @@ def bench_swarm(n: int, lidar: bool, min_time: float) -> dict[str, float]:
             "vs_pymunk": (base / base_steps) / (wall / steps)}
 
 
-def run_robots(counts: tuple[int, ...], min_time: float) -> list[dict[str, float]]:
-    print(f"1. robots: differential drives circling in a {SIZE:g} x {SIZE:g} m world with 200 boxes, dt 0.01")
+def run_robots(counts: tuple[int, ...], min_time: float, controller_rate: float | None = None) -> list[dict[str, float]]:
+    rate = "every step" if controller_rate is None else f"at {controller_rate:g} Hz"
+    print(f"1. robots: differential drives circling in a {SIZE:g} x {SIZE:g} m world with 200 boxes, dt 0.01, "
+          f"controllers {rate}")
     from arena.world import World
     RayCaster(World((4.0, 4.0))).cast([[1.0, 1.0]], [[1.0, 0.0]], 1.0)   # load the compiled kernel first
     rows = []
     for lidar in (False, True):
         for n in counts:
-            r = bench_swarm(n, lidar, min_time)
+            r = bench_swarm(n, lidar, min_time, controller_rate)
             rows.append(r)
             target = TARGET_RTF.get((n, lidar))
             mark = "" if target is None else f">= {target:g}: {'met' if r['rtf'] >= target else 'MISSED'}"
@@ -321,15 +330,66 @@ def run_record(seconds: float) -> dict[str, float]:
     return r
 
 
+# 6. physics: the ceiling ---------------------------------------------------------------------------
+HASH_DIMS = (0.5, 1.0, 2.0)   # [m] spatial hash cell sizes tried (the robots are 0.4 m across)
+
+
+def _cpu_per_call(fn: Callable[[], None], calls: int, repeats: int = 3) -> float:
+    """Best CPU time of one call over ``repeats`` runs of ``calls`` calls (CPU time: less
+    sensitive to a shared machine's load than the wall clock)."""
+    best = math.inf
+    for _ in range(repeats):
+        t0 = time.process_time()
+        for _ in range(calls):
+            fn()
+        best = min(best, (time.process_time() - t0) / calls)
+    return best
+
+
+def run_physics(counts: tuple[int, ...]) -> list[dict[str, Any]]:
+    """Bare pymunk for the robots benchmark's bodies (no sensors) with the default spatial
+    index and with ``space.use_spatial_hash(dim, 10 x shapes)``, against arena's step on
+    the same bodies, scalar and batched (``Simulation(batch=...)``), in one process."""
+    from arena.config.scenario import scenario_from_dict
+    from arena.sim import Simulation
+    print("6. physics: bare pymunk space.step (default index / spatial hash) vs arena's step, CPU time per step")
+    rows = []
+    for n in counts:
+        doc = swarm_scenario(n, False)
+        sims = {mode: Simulation(scenario_from_dict(doc), batch=(mode == "batched"))
+                for mode in ("scalar", "batched", *[f"hash {d:g}" for d in HASH_DIMS])}
+        for mode, sim in sims.items():
+            for _ in range(20):
+                sim.step()
+            if mode.startswith("hash"):
+                sim.world.space.use_spatial_hash(float(mode.split()[1]), 10 * len(sim.world.space.shapes))
+        calls = max(20, 20000 // n)
+        bare = {mode: _cpu_per_call(lambda sp=sim.world.space: sp.step(0.01), calls)
+                for mode, sim in sims.items() if mode != "batched"}
+        bare["default"] = bare.pop("scalar")
+        step = {mode: _cpu_per_call(sims[mode].step, max(10, calls // 10)) for mode in ("scalar", "batched")}
+        row = {"robots": n, "bare": bare, "step": step}
+        rows.append(row)
+        hashes = "  ".join(f"{m}: {bare['default'] / v:.2f}x" for m, v in bare.items() if m != "default")
+        print(f"  N={n:5d}  bare pymunk {bare['default'] * 1e3:7.3f} ms/step (RTF {0.01 / bare['default']:8.1f}); "
+              f"spatial hash vs default: {hashes}", flush=True)
+        print(f"           arena scalar {step['scalar'] * 1e3:7.3f} ms (RTF {0.01 / step['scalar']:7.2f}), batched "
+              f"{step['batched'] * 1e3:7.3f} ms (RTF {0.01 / step['batched']:7.2f}); batched/scalar speed-up "
+              f"{step['scalar'] / step['batched']:.2f}; arena (best) / bare pymunk "
+              f"{min(step.values()) / bare['default']:.1f}x", flush=True)
+    return rows
+
+
 # 5. profile -------------------------------------------------------------------------------------------
 PROFILE_CATEGORIES = {
     # category: (file suffix, function) pairs whose *cumulative* time is charged to it
     "physics (pymunk)": (("pymunk/space.py", "step"),),
     "controllers (obs + step + command)": (("sim/control.py", "_run_controller"),),
-    "drives (update + twist)": (("drives/base.py", "update"), ("robot.py", "apply_twist")),
-    "poses read (once per step)": (("robot.py", "read_pose"),),
+    "drives (update + twist)": (("drives/base.py", "update"), ("robot.py", "apply_twist"),
+                                ("sim/bodies.py", "drive")),
+    "poses read (once per step)": (("robot.py", "read_pose"), ("sim/bodies.py", "poses")),
     "sensing: lidar rays and reading": (("sensors/range.py", "sample"),),
-    "recording (path, trajectory)": (("robot.py", "track_path"), ("sim/results.py", "_record")),
+    "recording (trajectory)": (("sim/results.py", "_record"),),
 }
 
 
@@ -365,14 +425,17 @@ def main() -> None:
     ap.add_argument("--robots", default="1,10,100,300,1000", help="comma-separated robot counts")
     ap.add_argument("--obstacles", default="10,100,1000,10000", help="comma-separated obstacle counts")
     ap.add_argument("--bitmaps", default="200,500,1000,2000,4000", help="comma-separated bitmap sizes [px]")
-    ap.add_argument("--only", default="robots,obstacles,bitmap,record", help="which parts to run")
+    ap.add_argument("--only", default="robots,obstacles,bitmap,record",
+                    help="which parts to run (also: physics, profile)")
     ap.add_argument("--record-seconds", type=float, default=3600.0, help="simulated seconds of the record part")
     ap.add_argument("--quick", action="store_true", help="short timings (noisy)")
+    ap.add_argument("--controller-rate", type=float, default=None,
+                    help="[Hz] the robots part's controller rate (default: every step)")
     args = ap.parse_args()
     parts = set(args.only.split(","))
     t = 1.0 if args.quick else 4.0
     if "robots" in parts:
-        run_robots(tuple(int(v) for v in args.robots.split(",")), t)
+        run_robots(tuple(int(v) for v in args.robots.split(",")), t, args.controller_rate)
         print()
     if "obstacles" in parts:
         run_obstacles(tuple(int(v) for v in args.obstacles.split(",")), t / 2)
@@ -382,6 +445,9 @@ def main() -> None:
         print()
     if "record" in parts:
         run_record(args.record_seconds)
+    if "physics" in parts:
+        print()
+        run_physics(tuple(int(v) for v in args.robots.split(",")))
     if "profile" in parts:
         print()
         run_profile()

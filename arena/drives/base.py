@@ -131,6 +131,12 @@ class Drive:
         self._last_target: list[float] | None = None
         self._steady = False
         self._set_steady()
+        # steady steps whose wheel angles are not yet integrated (each adds speed x dt, done
+        # when the angles are read: the same sums in the same order) and their dt
+        self._pending = 0
+        self._pending_dt = 0.0
+        #: the drive has no state of its own (:meth:`state_key` is the base's ``()``)
+        self._stateless = type(self).state_key is Drive.state_key
 
     def _set_steady(self) -> None:
         self._steady = (type(self).advance is Drive.advance and not math.isfinite(self.max_wheel_accel)
@@ -211,17 +217,30 @@ class Drive:
 
     @wheel_speeds.setter
     def wheel_speeds(self, values: Any) -> None:
+        self._integrate()
         self._speeds = [float(v) for v in np.asarray(values, dtype=float).reshape(self._n)]
         self._last_target = None
 
     @property
     def wheel_angles(self) -> np.ndarray:
         """Integrated wheel angles [rad] in :attr:`wheel_names` order (a read-only copy)."""
+        self._integrate()
         return _frozen(self._angles)
 
     @wheel_angles.setter
     def wheel_angles(self, values: Any) -> None:
+        self._pending = 0
         self._angles = [float(v) for v in np.asarray(values, dtype=float).reshape(self._n)]
+
+    def _integrate(self) -> None:
+        """Add the wheel angles of the steady steps not yet integrated, one step at a time."""
+        k = self._pending
+        if k:
+            dt, speeds, angles = self._pending_dt, self._speeds, self._angles
+            for _ in range(k):
+                angles = [a + w * dt for a, w in zip(angles, speeds)]
+            self._angles = angles
+            self._pending = 0
 
     # the mechanism ----------------------------------------------------------------------------
     def command(self, command: Any) -> None:
@@ -235,9 +254,16 @@ class Drive:
             raise ControllerError(
                 f"{self.type_name} drive expects arena.Twist or {self.command_type.__name__}"
                 f"({', '.join(fields)}), got {command!r}")
+        last = self._last_command
+        if command is last and self._stateless:
+            # the very command again, to a drive without state: the targets, feasibility,
+            # limits hit and held Twist it gave last time are in place (stop() clears the memo)
+            memo = self._commanded
+            if memo is not None and memo[1] == self.max_wheel_speed:
+                self._fresh = True
+                return
         # The state is looked at only for a command that repeats the last one (a controller
         # holding its command): a command that changes every step pays nothing for the memo.
-        last = self._last_command
         repeat = last is command or (type(last) is type(command) and same_state(command, last))
         self._last_command = command
         memo = self._commanded
@@ -294,8 +320,13 @@ class Drive:
         for clip in self._target_clips:
             limits.hit(*clip)
         if self._steady and target is self._last_target:
-            self._angles = [a + w * dt for a, w in zip(self._angles, self._speeds)]
+            if self._pending and dt != self._pending_dt:
+                self._integrate()
+            self._pending_dt = dt
+            self._pending += 1       # the wheel angles advance when read (_integrate)
             return self.velocity
+        if self._pending:
+            self._integrate()
         if math.isfinite(self.max_wheel_accel):
             step = self.max_wheel_accel * dt
             speeds = self._speeds

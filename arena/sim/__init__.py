@@ -4,7 +4,8 @@ The package holds one concept per module: :mod:`.simulation` (the scenario built
 step loop), :mod:`.substeps` (how many physics sub-steps a step needs), :mod:`.control`
 (controllers: attached, called, their commands and faults), :mod:`.hooks` (how services
 observe a run: callbacks, events, finishing a robot), :mod:`.results` (trajectories, the
-sensor log and the run's result) and :mod:`.api` (:func:`load` and :func:`load_text`).
+sensor log and the run's result), :mod:`.bodies` (every robot's pose read and control
+velocity written at once, for many robots) and :mod:`.api` (:func:`load` and :func:`load_text`).
 
 >>> import arena
 >>> sim = arena.load_text('''

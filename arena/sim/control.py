@@ -3,6 +3,7 @@ observation, their commands given to the drives, and their faults ending their r
 
 from __future__ import annotations
 
+import sys
 import time
 from typing import Any
 
@@ -17,6 +18,9 @@ from ..guard import fault_text, time_limit
 from ..robot import Robot
 
 __all__ = ["Control"]
+
+# CPython counts references; elsewhere every observation counts as kept (and is completed)
+_refcount = getattr(sys, "getrefcount", lambda obj: 3)
 
 
 class Control:
@@ -102,12 +106,21 @@ class Control:
         return Observation(self.t, robot.goal, readings, robot.name, robot.drive.state())
 
     def _run_controller(self, robot: Robot) -> None:
+        # The observation is lazy: its readings dict and drive state are built if the
+        # controller reads them, during the call, when they are what they were at its start.
+        # One that outlives the call (kept by the controller: more references than this
+        # frame's and getrefcount's own) is completed before the command changes the drive.
+        obs = Observation.lazy(self.t, robot.goal, robot.name, robot.sensors, robot.drive)
         try:
-            if self.wall_limit is None:
-                command = robot.controller.step(self.observation(robot))  # type: ignore[union-attr]
-            else:
-                with time_limit(self._call_limit(), self.wall_limit):
-                    command = robot.controller.step(self.observation(robot))  # type: ignore[union-attr]
+            try:
+                if self.wall_limit is None:
+                    command = robot.controller.step(obs)  # type: ignore[union-attr]
+                else:
+                    with time_limit(self._call_limit(), self.wall_limit):
+                        command = robot.controller.step(obs)  # type: ignore[union-attr]
+            finally:
+                if _refcount(obs) > 2:
+                    obs.freeze()
             self._command(robot, command)
         except KeyboardInterrupt:
             raise

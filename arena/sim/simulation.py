@@ -17,6 +17,7 @@ from ..sensors.frame import SensingFrame
 from ..world import COLLISION_ROBOT, World
 from .control import Control
 from .hooks import Hooks
+from .bodies import BATCH_MIN, BodyBatch
 from .results import Results
 from .substeps import physics_substeps
 
@@ -30,10 +31,15 @@ class Simulation(Hooks, Control, Results):
     ``numpy.random.SeedSequence(seed)`` in a fixed order (robots in file order; for each
     robot its sensors in order, then its controller, then its drive), so a run is
     bit-identical across repeats and processes.
+
+    ``batch``: read the poses and write the control velocities of all robots at once
+    (:class:`~arena.sim.bodies.BodyBatch`); ``None`` (the default) does so from
+    :data:`~arena.sim.bodies.BATCH_MIN` robots on, where it is faster. Both paths give the
+    same results to the last bit.
     """
 
     def __init__(self, scenario: ScenarioSpec | dict[str, Any], seed: int | None = None,
-                 wall_limit: float | None = None, controllers: bool = True) -> None:
+                 wall_limit: float | None = None, controllers: bool = True, batch: bool | None = None) -> None:
         if not isinstance(scenario, ScenarioSpec):   # a mapping in the form of the files
             scenario = scenario_from_dict(scenario)
         self.seed = int(scenario.seed if seed is None else seed)
@@ -109,6 +115,9 @@ class Simulation(Hooks, Control, Results):
         #: what the sensors see each step (arena.sensors.frame), refreshed after every physics step
         self.frame = SensingFrame(self.world, self.robots)
         self.frame.update(self.t, self.steps, [robot.read_pose() for robot in self.robots])
+        #: the robots' bodies read and driven in batches (many robots), or None: one by one
+        self.bodies: BodyBatch | None = (BodyBatch(self.world.space, self.robots)
+                                         if (len(self.robots) >= BATCH_MIN if batch is None else batch) else None)
         frame = self.frame
         for robot in self.robots:   # every sensor samples once at start: the first obs is complete
             for sensor in robot.sensors:
@@ -178,8 +187,11 @@ class Simulation(Hooks, Control, Results):
         robots = self.robots
         teleop = self.teleop
         steps = self.steps
+        bodies = self.bodies
         if self.movers is not None:
             self.movers.step(steps, self.t)
+        driven: list[int] = []                            # robots whose twists the batch applies
+        twists: list[tuple[float, float, float]] = []
         for robot in robots:
             if robot.status != "running":
                 continue
@@ -188,7 +200,14 @@ class Simulation(Hooks, Control, Results):
             elif robot.controller is not None and steps % robot.controller_period == 0:
                 self._run_controller(robot)
             if robot.status == "running":
-                robot.apply_twist(*robot.drive.update(dt), dt)
+                twist = robot.drive.update(dt)
+                if bodies is None or robot.ideal:   # an ideal body takes its twist itself, in free space
+                    robot.apply_twist(*twist, dt)
+                else:
+                    driven.append(robot.index)
+                    twists.append(twist)
+        if driven:
+            bodies.drive(driven, twists, dt)  # type: ignore[union-attr]
         if self.substeps == 1:
             self.world.space.step(dt)
         else:
@@ -201,15 +220,31 @@ class Simulation(Hooks, Control, Results):
             # Bodies do not move until the next physics step: read each pose once for the
             # path, sensors, goal check, recording and zones (Robot.pose returns the copy),
             # and hand the sensors one frame of this step.
-            poses = [robot.read_pose() for robot in robots]
-            for i, (x, y, th) in enumerate(poses):
-                if not math.isfinite(x + y + th):     # NaN or infinite anywhere: the physics diverged
-                    poses[i] = self._diverged(robots[i], (x, y, th))
+            dx = dy = None
+            if bodies is None:
+                poses = [robot.read_pose() for robot in robots]
+                finite = False
+            else:
+                poses, xs, ys, ths = bodies.poses()
+                finite = bool(np.isfinite(xs + ys + ths).all())
+                if finite:   # the path's steps as arrays (x - last x is the same subtraction)
+                    dx, dy = (xs - bodies.last_x).tolist(), (ys - bodies.last_y).tolist()
+                    bodies.last_x, bodies.last_y = xs, ys
+            if not finite:
+                for i, (x, y, th) in enumerate(poses):
+                    if not math.isfinite(x + y + th):     # NaN or infinite anywhere: the physics diverged
+                        poses[i] = self._diverged(robots[i], (x, y, th))
+                dx = [pose[0] - robot.last_finite_pose[0] for robot, pose in zip(robots, poses)]
+                dy = [pose[1] - robot.last_finite_pose[1] for robot, pose in zip(robots, poses)]
+                if bodies is not None:
+                    bodies.last_x = np.array([pose[0] for pose in poses])
+                    bodies.last_y = np.array([pose[1] for pose in poses])
             frame = self.frame
             frame.update(self.t, steps, poses)
-            for robot, pose in zip(robots, poses):
+            for robot, pose, step in zip(robots, poses, map(math.hypot, dx, dy)):
                 robot._pose_cache = pose
-                robot.track_path()
+                robot.path_length += step        # the path from the last finite pose
+                robot.last_finite_pose = pose
                 for sensor in robot.sensors:
                     if sensor._after_physics_hook:
                         sensor.after_physics(frame)
