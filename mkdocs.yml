@@ -70,6 +70,7 @@ nav:
       - Pictures for a paper: pictures.md
       - The book's exercises: book_exercises.md
       - Speed: guide/speed.md
+      - Swarm scale: swarm.md
   - Gallery: gallery.md
   - Architecture: architecture.md
   - Design decisions: design.md
