@@ -10,9 +10,9 @@ touched surface (:func:`guard_direction`: a rubber bumper pressed into a wall pi
 >>> d, u = sense.nearest((1.0, 0.0))
 >>> round(d, 6), u
 (0.2, (-1.0, 0.0))
->>> sense.swept_clear((1.0, 0.0), (0.0, 1.0), ahead=0.25)     # along the wall: free
+>>> sense.swept_clear((1.0, 0.0), (0.0, 1.0))     # along the wall: free
 True
->>> sense.swept_clear((1.0, 0.0), (1.0, 0.0), ahead=0.25)     # into it: not
+>>> sense.swept_clear((1.0, 0.0), (1.0, 0.0))     # into it: not
 False
 """
 
@@ -24,6 +24,9 @@ from typing import Any
 import numpy as np
 
 __all__ = ["TOUCH_EPS", "BoundarySense", "contact_of", "guard_direction"]
+
+#: How far beyond one radius :meth:`BoundarySense.swept_clear` sweeps the disk [m].
+SWEEP_AHEAD = 0.05
 
 #: A remembered point this close to the body counts as touching it [m].
 TOUCH_EPS = 0.012
@@ -208,16 +211,17 @@ class BoundarySense:
         return pts[sel], d, u
 
     def swept_clear(self, position: tuple[float, float], direction: tuple[float, float],
-                    ahead: float, clear: float = 0.99) -> bool:
-        """Whether the robot's disk, swept ``ahead`` metres along the unit ``direction``,
-        covers none of the known boundary points (none nearer the sweep than ``clear``
-        radii: the points of a wall the robot slides along lie at one radius).
+                    clear: float = 0.99) -> bool:
+        """Whether the robot's disk, swept one radius and :data:`SWEEP_AHEAD` more along the
+        unit ``direction``, covers none of the known boundary points (none nearer the sweep
+        than ``clear`` radii: the points of a wall the robot slides along lie at one radius).
 
         The book's "if the robot moves toward the goal it would not hit the obstacle"
         (McGough §4.3), for a disk. A normal read at the nearest point would not do:
         touches are sparse, and the nearest one often lies beside the robot rather than
         under it, which tilts that normal by 20° and more.
         """
+        ahead = self.radius + SWEEP_AHEAD
         pts, d, _ = self.near(position, self.radius + ahead)
         if not len(d):
             return True

@@ -43,9 +43,6 @@ __all__ = ["BugBase", "range_sensor_of"]
 
 # A contact blocks the way to the goal when its normal is against the direction of motion.
 _BLOCKED_DOT = -0.2
-# Moving towards the goal enters the obstacle when the robot's disk, swept one radius and
-# this much more towards it, covers a known boundary point.
-_SWEEP_AHEAD = 0.05   # [m]
 # The boundary tangent turns by ±2π round a closed loop; less than this is no loop.
 _LOOP_TURN = 1.5 * math.pi
 
@@ -138,7 +135,7 @@ class BugBase(NavController):
         """The book's "if the robot moves toward the goal it would not hit the obstacle",
         judged from the boundary points the robot knows: its disk swept a radius towards
         the goal covers none of them (:meth:`BoundarySense.swept_clear`)."""
-        return self.sense.swept_clear((pose.x, pose.y), self.goal_unit(pose), self.radius + _SWEEP_AHEAD)
+        return self.sense.swept_clear((pose.x, pose.y), self.goal_unit(pose))
 
     def set_mode(self, mode: str, pose: Pose) -> None:
         self.mode = mode

@@ -69,8 +69,6 @@ __all__ = ["TangentBug", "discontinuities"]
 # [m] beyond R: how close the follower goes round a loop again before the loop counts as
 # proof (the preferred distance is follow_distance - R)
 _CLOSE_GAP = 0.03
-# [m] beyond R: how far ahead the disk is swept to judge that the goal direction is free
-_SWEEP_AHEAD = 0.05
 
 
 class TangentBug(NavController):
@@ -294,7 +292,7 @@ class TangentBug(NavController):
         ex["min"] = min(ex["min"], d_goal)
         if d_goal > ex["best_d"] + 0.02 and not passed:
             return None
-        if not self.sense.swept_clear(p, (math.cos(g_head), math.sin(g_head)), self.radius + _SWEEP_AHEAD):
+        if not self.sense.swept_clear(p, (math.cos(g_head), math.sin(g_head))):
             done = self._unreachable_or_closer(p, "TangentBug: round the whole boundary, the goal direction "
                                                   "at its point closest to the goal enters the obstacle")
             if done is None:     # round again, closer

@@ -293,21 +293,21 @@ GOLDEN_SELF: dict[str, tuple[str, str]] = {
     'bench_gym': ('f5b11e9ea513', 'f73876e7e7cb36cb'),
 }
 GOLDEN_FILES: dict[str, tuple[str, str]] = {
-    'worlds/demo.yaml': ('72c7ac4ec6ee', '3eb4323d16dc907f'),
-    'worlds/bitmap_room.yaml': ('8a21b1ff3966', '112a910390bb8974'),
-    'worlds/drives/ackermann_figure8.yaml': ('352cdf997c71', 'a65f3c051689ba59'),
+    'worlds/demo.yaml': ('1469b130bf9a', '3eb4323d16dc907f'),
+    'worlds/bitmap_room.yaml': ('9b7b26533b5a', '112a910390bb8974'),
+    'worlds/drives/ackermann_figure8.yaml': ('1bb47da78549', 'a65f3c051689ba59'),
     'worlds/drives/ackermann_three_point.yaml': ('c45086d18875', 'cc38aab9c519f980'),
     'worlds/drives/ddd_free_pivots.yaml': ('4038ddf662c8', 'f4344cc73414d682'),
     'worlds/drives/ddd_locked_pivots.yaml': ('1595fb1bbe9d', 'f2e930cff5587807'),
     'worlds/drives/fws_six_step.yaml': ('59352bc88fba', '2456e0023d5c945d'),
     'worlds/drives/fws_spin.yaml': ('de34f072d853', 'e3c9b637b4ac7650'),
     'worlds/drives/mecanum_square.yaml': ('2dfbe8ab37d6', '9bd7ba34ab590f65'),
-    'worlds/games/pucks.yaml': ('62302c2aec4a', 'cc8ea5e8c32676c0'),
-    'worlds/games/race.yaml': ('d1b27bb5aa85', '40545dc116b20dba'),
-    'worlds/games/sumo.yaml': ('ed027c236054', 'cf8993405558492e'),
-    'worlds/nav/maze.yaml': ('62317252cd8f', '36b67fbad87e354d'),
-    'worlds/nav/comb_1.yaml': ('855edb7a68ea', 'b42b96f161c7b3ec'),
-    'worlds/nav/open_01.yaml': ('b90d36a61a11', 'ae5b8c6418b5ab9d'),
+    'worlds/games/pucks.yaml': ('c6a6677ec35d', 'cc8ea5e8c32676c0'),
+    'worlds/games/race.yaml': ('23135252230d', '40545dc116b20dba'),
+    'worlds/games/sumo.yaml': ('1d1a0f563f6a', 'cf8993405558492e'),
+    'worlds/nav/maze.yaml': ('4e275fd10f3f', '36b67fbad87e354d'),
+    'worlds/nav/comb_1.yaml': ('9493b36bbbf5', 'b42b96f161c7b3ec'),
+    'worlds/nav/open_01.yaml': ('1cb0616e3373', 'ae5b8c6418b5ab9d'),
 }
 
 
