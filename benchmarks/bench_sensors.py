@@ -13,7 +13,10 @@ Prints, all measured in this run on this machine (no numbers are asserted):
    360-beam lidar sampled once), CPU time, read in groups as the simulation does against
    each lidar read alone (a group of one: the same rays, kernel and readings) in the same
    process, and the compiled kernel's share; ``--only-rounds`` runs this part alone
-   (``ARENA_ROOT=<checkout>`` measures another checkout's code).
+   (``ARENA_ROOT=<checkout>`` measures another checkout's code);
+5. ``--only-swarm``: the same swarms of N = 100, 300 and 1000 lidar robots stepped whole,
+   CPU time (best of 3): the real-time factor and the part of a step spent reading the
+   range sensors.
 
 Targets (issue 4): >= 2 M rays/s for (a) and (b) on one core, >= 10x the pymunk-per-beam
 baseline, >= 10x IR-SIM's real-time factor.
@@ -246,17 +249,21 @@ def _round_times(sim: Any, read: Any, rounds: int) -> tuple[float, float]:
         caster_module = importlib.import_module("arena.sensors.raycast.caster")
     except ImportError:   # an older checkout: one module
         caster_module = importlib.import_module("arena.sensors.raycast")
-    kernel = caster_module._nb_cast
+    names = [k for k in ("_nb_cast", "_nb_cast_scans") if hasattr(caster_module, k)]   # older checkouts: one
+    kernels = {k: getattr(caster_module, k) for k in names}
     spent = [0.0]
 
-    def timed(*args: Any) -> None:
-        t0 = time.process_time()
-        kernel(*args)
-        spent[0] += time.process_time() - t0
+    def timing(kernel: Any) -> Any:
+        def timed(*args: Any) -> None:
+            t0 = time.process_time()
+            kernel(*args)
+            spent[0] += time.process_time() - t0
+        return timed
     frame = sim.frame
     sensors = [s for r in sim.robots for s in r.sensors]
     best = (math.inf, 0.0)
-    caster_module._nb_cast = timed
+    for k in names:
+        setattr(caster_module, k, timing(kernels[k]))
     try:
         for _ in range(rounds):
             spent[0] = 0.0
@@ -265,7 +272,8 @@ def _round_times(sim: Any, read: Any, rounds: int) -> tuple[float, float]:
             read(frame, sensors)
             best = min(best, (time.process_time() - t0, spent[0]))
     finally:
-        caster_module._nb_cast = kernel
+        for k in names:
+            setattr(caster_module, k, kernels[k])
     return best
 
 
@@ -291,11 +299,49 @@ def bench_rounds(counts: tuple[int, ...], rounds: int) -> list[dict[str, float]]
             g.append(_round_times(sim, grouped, rounds))
             a.append(_round_times(sim, alone, rounds))
         (tg, kg), (ta, ka) = min(g), min(a)
-        rows.append({"robots": n, "grouped_ms": tg * 1e3, "kernel_ms": kg * 1e3, "alone_ms": ta * 1e3,
+        rows.append({"robots": n, "grouped_ms": tg * 1e3, "us_per_sample": tg / n * 1e6, "kernel_ms": kg * 1e3, "alone_ms": ta * 1e3,
                      "alone_kernel_ms": ka * 1e3})
-        print(f"  {n:5d} lidar robots: grouped {tg * 1e3:7.1f} ms/round (kernel {kg * 1e3:6.1f}, the rest "
+        print(f"  {n:5d} lidar robots: grouped {tg * 1e3:7.1f} ms/round = {tg / n * 1e6:5.1f} us per lidar sample, "
+              f"{n * BEAMS / tg / 1e6:5.1f} M rays/s (kernel {kg * 1e3:6.1f}, the rest "
               f"{(tg - kg) / n * 1e6:5.1f} us/lidar); each alone {ta * 1e3:7.1f} ms (kernel {ka * 1e3:6.1f}, the rest "
               f"{(ta - ka) / n * 1e6:5.1f} us/lidar); alone/grouped {ta / tg:4.2f}", flush=True)
+    return rows
+
+
+def bench_swarm_steps(counts: tuple[int, ...], steps: int, repeats: int = 3) -> list[dict[str, float]]:
+    """``bench_scale.py``'s lidar swarm stepped whole: the CPU time of ``steps`` steps (best of
+    ``repeats``), the real-time factor it makes, and the part of it spent reading the range
+    sensors (every lidar due in a step, in ``SensingFrame._cast_due``)."""
+    from bench_scale import swarm_scenario
+    import arena.sensors.frame as frame_module
+    rows = []
+    for n in counts:
+        sim = arena.load_text(yaml.safe_dump(swarm_scenario(n, True)), file=f"<scale-{n}>")
+        for _ in range(20):
+            sim.step()
+        cast_due = frame_module.SensingFrame._cast_due
+        sensing = [0.0]
+
+        def timed(frame: Any) -> None:
+            t0 = time.process_time()
+            cast_due(frame)
+            sensing[0] += time.process_time() - t0
+        best = (math.inf, 0.0)
+        frame_module.SensingFrame._cast_due = timed
+        try:
+            for _ in range(repeats):
+                sensing[0] = 0.0
+                t0 = time.process_time()
+                for _ in range(steps):
+                    sim.step()
+                best = min(best, (time.process_time() - t0, sensing[0]))
+        finally:
+            frame_module.SensingFrame._cast_due = cast_due
+        cpu, sense = best
+        rows.append({"robots": n, "rtf": steps * sim.dt / cpu, "ms_step": cpu / steps * 1e3,
+                     "sensing_ms_step": sense / steps * 1e3})
+        print(f"  {n:5d} lidar robots: RTF {steps * sim.dt / cpu:7.3f} (CPU time), {cpu / steps * 1e3:6.2f} ms/step, "
+              f"of it reading the lidars {sense / steps * 1e3:5.2f} ms/step ({sense / cpu:4.0%})", flush=True)
     return rows
 
 
@@ -304,11 +350,17 @@ def main() -> None:
     ap.add_argument("--no-irsim", action="store_true", help="skip the IR-SIM comparison")
     ap.add_argument("--quick", action="store_true", help="shorter timings")
     ap.add_argument("--only-rounds", action="store_true", help="only the sensing rounds of many lidar robots")
+    ap.add_argument("--only-swarm", action="store_true",
+                    help="only whole steps of the lidar swarms (CPU time, sensing share)")
     args = ap.parse_args()
     t = 0.5 if args.quick else 2.0
     if args.only_rounds:
         print("4. one sensing round of many lidar robots (CPU time, best of each)")
         bench_rounds((100, 1000), 3 if args.quick else 6)
+        return
+    if args.only_swarm:
+        print("5. bench_scale.py's lidar swarm, whole steps (CPU time, best of 3)")
+        bench_swarm_steps((100, 300, 1000), 50 if args.quick else 200)
         return
     print("1. ray casting, 360 beams x 10 m, one scan per call")
     with tempfile.TemporaryDirectory() as tmpdir:

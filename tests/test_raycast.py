@@ -511,3 +511,61 @@ def test_the_frame_batches_the_range_sensors_due_in_a_step():
             np.testing.assert_array_equal(getattr(batched, field), getattr(alone, field), err_msg=field)
         np.testing.assert_array_equal(frame.hits(b).ranges, alone.ranges)      # not in the batch any more
     assert not frame._batch
+
+@pytest.mark.parametrize("backend", BACKENDS)
+@settings(max_examples=20, deadline=None)
+@given(seed=st.integers(0, 2 ** 32 - 1), n_scans=st.integers(1, 30), rays=st.sampled_from([1, 5, 40, 360]),
+       n_robots=st.integers(0, 60), per_ray=st.booleans())
+def test_scans_cast_together_from_a_beam_table_are_each_scan_alone(backend, seed, n_scans, rays, n_robots, per_ray):
+    """``cast_scans`` (a group of range sensors' samples in one call) gives each scan bit for
+    bit the hits of casting it alone: its rays given one by one or as a :class:`Beams`
+    table turned by its heading (turned in the kernel as ``Beams.turned`` turns it), one
+    origin per scan (swept) or one per ray (marched), each scan with its own range and
+    excluded robot; without details, the same ranges and nothing else."""
+    from arena.sensors.raycast import Beams
+    rng = np.random.default_rng(seed)
+    world = _moving_world(rng, 4)
+    robots = _robots(rng, n_robots)
+    poses = [(m.body.position.x, m.body.position.y, m.body.angle) for m in world.movables]
+    poses += [(float(rng.uniform(0, 20)), float(rng.uniform(0, 15)), float(rng.uniform(-4, 4))) for _ in robots]
+    caster = RayCaster(world, backend)
+    dyn = caster.index(Bodies(world.movables, robots).geometry(poses))
+    table = (np.sort(rng.uniform(-math.pi, math.pi, rays)) if rng.random() < 0.5
+             else -math.pi + 2 * math.pi * np.arange(rays) / rays)
+    headings = rng.uniform(-4, 4, n_scans).tolist()
+    beams = Beams(np.cos(table), np.sin(table), np.array([math.cos(a) for a in headings]),
+                  np.array([math.sin(a) for a in headings]))
+    origins = rng.uniform([-1, -1], [21, 16], (n_scans * rays if per_ray else n_scans, 2))
+    rmax = rng.uniform(0.5, 12, n_scans)
+    excl = rng.integers(-1, max(n_robots, 1), n_scans)
+    turned = beams.turned()
+    by_table = caster.cast_scans(origins, beams, rays, rmax, excl, dyn)
+    by_ray = caster.cast_scans(origins, turned, rays, rmax, excl, dyn)
+    bare = caster.cast_scans(origins, beams, rays, rmax, excl, dyn, detail=False)
+    np.testing.assert_array_equal(bare.ranges, by_table.ranges)
+    if backend == "numba":
+        assert all(v is None for v in bare[1:])
+    for k in range(n_scans):
+        rows = slice(k * rays, (k + 1) * rays)
+        alone = caster.cast(origins[rows] if per_ray else origins[k], turned[rows], float(rmax[k]), int(excl[k]),
+                            dynamic=dyn)
+        for field in RayHits._fields:
+            for hits in (by_table, by_ray):
+                np.testing.assert_array_equal(getattr(hits, field)[rows], getattr(alone, field), err_msg=field)
+
+
+@settings(max_examples=60, deadline=None)
+@given(rows=st.lists(st.lists(st.sampled_from([0.0, -0.0, 0.05, 0.1, 0.3, 2.0, 9.999, 10.0, 10.5, -1.0, math.inf,
+                                                -math.inf, math.nan]), min_size=4, max_size=4), min_size=1, max_size=6),
+       lo=st.sampled_from([0.0, -0.0, 0.05, 0.1]), hi=st.sampled_from([2.0, 10.0]))
+def test_range_limits_are_numpys_bit_for_bit(rows, lo, hi):
+    """The range limits (nearer than range_min reads range_min, beyond range_max inf) give,
+    bit for bit, what the numpy formulation gives, signed zeros, infinities and NaN included,
+    whichever way they are computed."""
+    from arena.sensors.range import Lidar
+    sensors = [type("S", (), {"range_min": lo, "range_max": hi})() for _ in rows]
+    out = Lidar.limit_rows(sensors, np.array(rows))
+    ref = np.array(rows)
+    np.maximum(ref, lo, out=ref, where=np.isfinite(ref))
+    ref[ref > hi] = np.inf
+    assert out.tobytes() == ref.tobytes()

@@ -42,7 +42,7 @@ from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 
-from .group import SensorGroup
+from .group import SensorGroup, fixed
 from .raycast import _EMPTY_DYNAMIC, Bodies, Dynamic, RayCaster, RayHits, movable_poses, raycaster
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -50,8 +50,9 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = ["SensingFrame"]
 
-#: rays per batched cast of one group of range sensors
-GROUP_RAYS = 16384
+#: rays per batched cast of one group of range sensors (the compiled kernel builds a scan's
+#: rays itself, so a group's only large array is its ranges: big groups save kernel calls)
+GROUP_RAYS = 1 << 18
 _MISSING = object()
 
 
@@ -176,8 +177,10 @@ class SensingFrame:
         cls = type(sensors[0])
         origins, directions = cls.rays_of(sensors, self)
         caster, dynamic = self._moving()
-        hits = caster.cast_scans(origins, directions, sensors[0].ray_count,
-                                 [s.range_max for s in sensors], [s.index for s in sensors], dynamic)
+        reach, robots = fixed(sensors, "reach", lambda: (np.array([s.range_max for s in sensors]),
+                                                         np.array([s.index for s in sensors], dtype=np.int64)))
+        hits = caster.cast_scans(origins, directions, sensors[0].ray_count, reach, robots, dynamic,
+                                 detail=cls.hit_detail)
         return cls.readings_of(sensors, hits)
 
     def _cast_due(self) -> None:
@@ -206,8 +209,8 @@ class SensingFrame:
 
     @staticmethod
     def _plan(due: list[Any]) -> tuple[list[SensorGroup], list[Any]]:
-        """The due range sensors in groups of one ``batch_key`` of at most ``GROUP_RAYS`` rays
-        (the arrays of a group stay small), and the other sensors with rays."""
+        """The due range sensors in groups of one ``batch_key`` of at most ``GROUP_RAYS`` rays,
+        and the other sensors with rays."""
         by_key: dict[Any, list[Any]] = {}
         others = []
         for sensor in due:

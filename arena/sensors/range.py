@@ -32,6 +32,7 @@ from .base import common_fields
 from .group import fixed
 from .ranging import RangeSensor
 from .noise import noise_field
+from .raycast import Beams
 from .readings import Range, Scan
 
 __all__ = ["RangeSensor", "Lidar", "Sonar", "IR", "Servo", "ring_angles", "sharp_voltage",
@@ -96,6 +97,8 @@ class Lidar(RangeSensor):
     starting at ``-π`` (no duplicate beam); a narrower one spans ``[-fov/2, fov/2]``.
     """
 
+    hit_detail = False
+
     def __init__(self, name: str, params: dict[str, Any], rng: np.random.Generator) -> None:
         super().__init__(name, params, rng)
         beams, fov = params["beams"], params["fov"]
@@ -120,14 +123,18 @@ class Lidar(RangeSensor):
         np.add(s * ux, c * uy, out=dirs[:, 1])
         return np.array([x, y]), dirs
 
+    def batch_key(self) -> tuple[Any, ...]:
+        """Lidars of one beam layout (count and field of view) share one :class:`Beams` table."""
+        return (type(self), self.ray_count, self.range_count, self.params["fov"])
+
     @classmethod
-    def rays_of(cls, sensors: Sequence["Lidar"], frame: Any) -> tuple[np.ndarray, np.ndarray]:
-        """:meth:`rays` of every lidar at once: the same arithmetic, element for element
-        (the mount poses as :meth:`~arena.sensors.base.Sensor.mount_pose` computes them,
-        ``math.cos``/``math.sin`` per sensor)."""
-        index, mx, my, mth, ux, uy = fixed(sensors, "lidar rays", lambda: (
-            [sensor.index for sensor in sensors], *np.array([sensor.mount for sensor in sensors]).T,
-            np.stack([sensor._ux for sensor in sensors]), np.stack([sensor._uy for sensor in sensors])))
+    def rays_of(cls, sensors: Sequence["Lidar"], frame: Any) -> tuple[np.ndarray, Beams]:
+        """:meth:`rays` of every lidar at once: the origins, and the beam table turned by each
+        lidar's heading (the same arithmetic, element for element: the mount poses as
+        :meth:`~arena.sensors.base.Sensor.mount_pose` computes them, ``math.cos``/``math.sin``
+        per sensor; the kernel turns the table as :meth:`rays` does)."""
+        index, mx, my, mth = fixed(sensors, "lidar mounts", lambda: (
+            [sensor.index for sensor in sensors], *np.array([sensor.mount for sensor in sensors]).T))
         poses = frame.poses
         x, y, th = np.array([poses[i] for i in index]).T
         c = np.array([math.cos(a) for a in th.tolist()])
@@ -135,16 +142,9 @@ class Lidar(RangeSensor):
         ox = x + c * mx - s * my
         oy = y + s * mx + c * my
         heading = (th + mth).tolist()
-        c = np.array([math.cos(a) for a in heading])[:, None]
-        s = np.array([math.sin(a) for a in heading])[:, None]
-        dirs = np.empty(ux.shape + (2,))
-        np.subtract(c * ux, s * uy, out=dirs[:, :, 0])
-        np.add(s * ux, c * uy, out=dirs[:, :, 1])
-        return np.column_stack([ox, oy]), dirs.reshape(-1, 2)
-
-    @classmethod
-    def measure_rows(cls, sensors: Sequence["RangeSensor"], hits: Any) -> np.ndarray:
-        return hits.ranges.reshape(len(sensors), -1)
+        beams = Beams(sensors[0]._ux, sensors[0]._uy, np.array([math.cos(a) for a in heading]),
+                      np.array([math.sin(a) for a in heading]))
+        return np.column_stack([ox, oy]), beams
 
     def make_reading(self, ranges: np.ndarray) -> Scan:
         return Scan(ranges, self.angle_min, self.angle_increment, self.range_min, self.range_max)
@@ -308,6 +308,8 @@ class IR(RangeSensor):
     gives for it (``inf`` at or below the floor), as software on the robot would compute.
     ``servo`` is the :class:`Servo` to turn the sensor with.
     """
+
+    hit_detail = False
 
     def __init__(self, name: str, params: dict[str, Any], rng: np.random.Generator) -> None:
         super().__init__(name, params, rng)

@@ -7,12 +7,17 @@ batched cast and the noise and limits of a whole group at once (see the class).
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from typing import Any, ClassVar, Sequence
 
 import numpy as np
 
 from .base import Sensor
+from .group import fixed
 from .noise import apply_range_noise_rows
+from .raycast.kernels import HAVE_NUMBA
+
+if HAVE_NUMBA:
+    from .raycast.kernels import _nb_limit_rows
 
 __all__ = ["RangeSensor"]
 
@@ -28,12 +33,16 @@ class RangeSensor(Sensor):
     (:meth:`finish_rows`), one reading each (:meth:`make_reading`). A sensor sampled alone is a
     group of one, so its reading is bit for bit the same either way. A subclass gives
     ``ray_count`` and ``range_count``, :meth:`rays`, :meth:`make_reading` and either :meth:`measure` or a
-    vectorised :meth:`measure_rows`.
+    vectorised :meth:`measure_rows`; one whose :meth:`rays_of` gives a
+    :class:`~arena.sensors.raycast.Beams` table has its rays built inside the compiled
+    kernel, and one that reads only the ranges of its hits sets ``hit_detail = False``.
     """
 
     #: rays cast per sample, and ranges in a reading (set by each subclass)
     ray_count: int = 1
     range_count: int = 1
+    #: :meth:`measure` reads more of the hits than their ranges (points, normals, kinds, ids)
+    hit_detail: ClassVar[bool] = True
 
     def __init__(self, name: str, params: dict[str, Any], rng: np.random.Generator) -> None:
         super().__init__(name, params, rng)
@@ -56,7 +65,8 @@ class RangeSensor(Sensor):
     @classmethod
     def rays_of(cls, sensors: Sequence["RangeSensor"], frame: Any) -> tuple[np.ndarray, np.ndarray]:
         """The rays of every sensor, sensor after sensor: origins ``(S, 2)`` (one per sensor)
-        or ``(S * R, 2)`` (one per ray), directions ``(S * R, 2)``."""
+        or ``(S * R, 2)`` (one per ray), directions ``(S * R, 2)`` or a
+        :class:`~arena.sensors.raycast.Beams` table turned by each sensor's heading."""
         parts = [sensor.rays(frame) for sensor in sensors]
         origins = [np.reshape(o, (-1, 2)) for o, _ in parts]
         directions = np.concatenate([d for _, d in parts])
@@ -68,31 +78,39 @@ class RangeSensor(Sensor):
     @classmethod
     def readings_of(cls, sensors: Sequence["RangeSensor"], hits: Any) -> list[Any]:
         """Each sensor's reading from ``hits`` (:class:`~arena.sensors.raycast.RayHits`
-        of :meth:`rays_of`'s rays, ``ray_count`` rows a sensor)."""
-        ranges = cls.finish_rows(sensors, cls.measure_rows(sensors, hits))
+        of :meth:`rays_of`'s rays, ``ray_count`` rows a sensor; its ranges may be overwritten)."""
+        ranges = cls.finish_rows(sensors, cls.measure_rows(sensors, hits), copy=False)
         return [sensor.make_reading(row) for sensor, row in zip(sensors, ranges)]
 
     @classmethod
     def measure_rows(cls, sensors: Sequence["RangeSensor"], hits: Any) -> np.ndarray:
-        """``(S, K)`` noiseless ranges, a row per sensor (default: each sensor's :meth:`measure`)."""
+        """``(S, K)`` noiseless ranges, a row per sensor (default: each sensor's :meth:`measure`;
+        the hits' ranges as they are when the class keeps :class:`RangeSensor`'s)."""
+        if cls.measure is RangeSensor.measure:
+            return hits.ranges.reshape(len(sensors), -1)
         rays = sensors[0].ray_count
-        return np.stack([sensor.measure(type(hits)(*(f[k * rays:(k + 1) * rays] for f in hits)))
+        return np.stack([sensor.measure(type(hits)(*(None if f is None else f[k * rays:(k + 1) * rays] for f in hits)))
                          for k, sensor in enumerate(sensors)])
 
     @classmethod
-    def finish_rows(cls, sensors: Sequence["RangeSensor"], ranges: np.ndarray) -> np.ndarray:
+    def finish_rows(cls, sensors: Sequence["RangeSensor"], ranges: np.ndarray, copy: bool = True) -> np.ndarray:
         """Noise (each sensor's own, from its own generator), then :meth:`limit_rows`, of
-        every row at once; a new array."""
-        out = apply_range_noise_rows(np.array(ranges, dtype=np.float64), [s.noise for s in sensors],
-                                     [s.rng for s in sensors])
+        every row at once; a new array (``copy=False``: in ``ranges`` itself when it is a
+        float64 array)."""
+        out = np.array(ranges, dtype=np.float64) if copy else np.asarray(ranges, dtype=np.float64)
+        out = apply_range_noise_rows(out, [s.noise for s in sensors], [s.rng for s in sensors])
         return cls.limit_rows(sensors, out)
 
     @classmethod
     def limit_rows(cls, sensors: Sequence["RangeSensor"], out: np.ndarray) -> np.ndarray:
         """In place: hits nearer than ``range_min`` read ``range_min``; beyond ``range_max``
         read ``inf``."""
-        lo = np.array([s.range_min for s in sensors])[:, None]
-        hi = np.array([s.range_max for s in sensors])[:, None]
+        lo, hi = fixed(sensors, "limits", lambda: (np.array([s.range_min for s in sensors]),
+                                                   np.array([s.range_max for s in sensors])))
+        if HAVE_NUMBA and out.ndim == 2 and out.flags.c_contiguous:
+            _nb_limit_rows(out, lo, hi)     # the same, one pass without temporaries
+            return out
+        lo, hi = lo[:, None], hi[:, None]
         np.maximum(out, lo, out=out, where=np.isfinite(out))
         out[out > hi] = np.inf
         return out

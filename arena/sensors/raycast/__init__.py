@@ -37,11 +37,11 @@ one step's poses) and :mod:`.caster` (the caster itself).
 # the names of the one module this package was, importable from where they were
 from .buckets import _NO_GRID, _Grid, _build_grid, _prim_bounds
 from .caster import RayCaster, _per_ray, _static_key, raycaster
-from .hits import (BATCH_RAYS, FAN_MIN, FAN_REACH, INDEX_MIN, KIND_NAMES, MOVABLE, NONE, ROBOT, STATIC,
+from .hits import (BATCH_RAYS, FAN_MIN, FAN_REACH, INDEX_MIN, KIND_NAMES, MOVABLE, NONE, ROBOT, STATIC, Beams,
                    RayHits)
 from .kernels import HAVE_NUMBA
 from .moving import _EMPTY_DYNAMIC, Bodies, Dynamic, movable_poses
 from .primitives import _circ_t, _nearest, _seg_t
 
-__all__ = ["RayCaster", "RayHits", "Dynamic", "Bodies", "raycaster", "NONE", "STATIC", "MOVABLE", "ROBOT",
+__all__ = ["RayCaster", "RayHits", "Beams", "Dynamic", "Bodies", "raycaster", "NONE", "STATIC", "MOVABLE", "ROBOT",
            "HAVE_NUMBA"]

@@ -11,16 +11,19 @@ import numpy as np
 
 from ...config.resources import install_command
 from .buckets import _NO_GRID, _build_grid, _prim_bounds
-from .hits import FAN_MIN, FAN_REACH, BATCH_RAYS, INDEX_MIN, ROBOT, STATIC, RayHits
+from .hits import FAN_MIN, FAN_REACH, BATCH_RAYS, INDEX_MIN, ROBOT, STATIC, Beams, RayHits
 from .kernels import HAVE_NUMBA
 from .moving import _EMPTY_DYNAMIC, Bodies, Dynamic, movable_poses
 from .primitives import _circ_t, _nearest, _seg_t
 
 if HAVE_NUMBA:
-    from .kernels import _nb_cast
+    from .kernels import _nb_cast, _nb_cast_scans
 
 if TYPE_CHECKING:  # pragma: no cover
     from ...world import World
+
+
+_NO_TURN = np.zeros(0)   # cast_scans: the directions are given per ray, not turned from a table
 
 
 def _per_ray(value: Any, n: int, dtype: Any) -> np.ndarray:
@@ -124,33 +127,55 @@ class RayCaster:
                          np.array([0, n], dtype=np.int64), fans, dyn, np.inf if fan else FAN_REACH)
 
     def cast_scans(self, origins: Any, directions: Any, rays: int, max_range: Any, exclude_robot: Any,
-                   dynamic: Dynamic) -> RayHits:
+                   dynamic: Dynamic, detail: bool = True) -> RayHits:
         """``S`` casts of ``rays`` rays each (one sensor sample each) in one kernel call: rows
         ``k * rays:(k + 1) * rays`` of the result are cast ``k``'s, bit for bit what
-        :meth:`cast` gives it alone.
+        :meth:`cast` gives it alone. The compiled backend builds each cast's rays itself
+        (origins, turned and normalised directions, ranges), one cast at a time.
 
         Args:
             origins: ``(S, 2)``, one origin per cast (a scan, swept when it has at least
                 ``FAN_MIN`` rays), or ``(S * rays, 2)``, one per ray.
-            directions: ``(S * rays, 2)``, cast after cast.
+            directions: ``(S * rays, 2)``, cast after cast, or :class:`Beams` (one table of
+                ``rays`` directions turned by each cast's heading).
             rays: rays per cast.
             max_range, exclude_robot: ``(S,)``, per cast.
             dynamic: the moving geometry to see.
+            detail: also the hit points, normals, kinds, ids, families and indices (else
+                None: ranges only).
         """
-        d = np.asarray(directions, dtype=np.float64).reshape(-1, 2)
+        tmax = np.ascontiguousarray(max_range, dtype=np.float64).reshape(-1)
+        excl = np.ascontiguousarray(exclude_robot, dtype=np.int64).reshape(-1)
+        count = len(tmax)
+        n = count * rays
         o = np.asarray(origins, dtype=np.float64).reshape(-1, 2)
-        n = len(d)
-        count = n // rays
         single = len(o) == count
-        if single:
-            ox, oy = np.repeat(o[:, 0], rays), np.repeat(o[:, 1], rays)
+        if self.backend != "numba":    # the numpy fallback: every ray spelt out
+            d = directions.turned() if isinstance(directions, Beams) else directions
+            ox, oy = (np.repeat(o[:, 0], rays), np.repeat(o[:, 1], rays)) if single else (o[:, 0], o[:, 1])
+            return self._run(np.ascontiguousarray(ox), np.ascontiguousarray(oy),
+                             np.asarray(d, dtype=np.float64).reshape(-1, 2), np.repeat(tmax, rays),
+                             np.repeat(excl, rays), np.arange(0, n + 1, rays, dtype=np.int64),
+                             np.full(count, single and rays >= FAN_MIN), dynamic, FAN_REACH)
+        if isinstance(directions, Beams):
+            ux, uy = directions.ux, directions.uy
+            cs, sn = (np.ascontiguousarray(v, dtype=np.float64) for v in (directions.cos, directions.sin))
         else:
-            ox, oy = np.ascontiguousarray(o[:, 0]), np.ascontiguousarray(o[:, 1])
-        tmax = np.repeat(np.asarray(max_range, dtype=np.float64), rays)
-        excl = np.repeat(np.asarray(exclude_robot, dtype=np.int64), rays)
-        bounds = np.arange(0, n + 1, rays, dtype=np.int64)
-        fans = np.full(count, single and rays >= FAN_MIN)
-        return self._run(ox, oy, d, tmax, excl, bounds, fans, dynamic, FAN_REACH)
+            d = np.asarray(directions, dtype=np.float64).reshape(-1, 2)
+            ux, uy = d[:, 0], d[:, 1]
+            cs = sn = _NO_TURN
+        t = np.empty(n)
+        k = n if detail else 0
+        prim, pid = np.empty(k, dtype=np.int64), np.empty(k, dtype=np.int64)
+        points, normals = np.empty((k, 2)), np.empty((k, 2))
+        kinds, ids = np.empty(k, dtype=np.int64), np.empty(k, dtype=np.int64)
+        _nb_cast_scans(np.ascontiguousarray(o[:, 0]), np.ascontiguousarray(o[:, 1]), cs, sn,
+                       np.ascontiguousarray(ux, dtype=np.float64), np.ascontiguousarray(uy, dtype=np.float64),
+                       not single, tmax, excl, single and rays >= FAN_MIN, *self._geometry(dynamic), FAN_REACH,
+                       detail, t, prim, pid, points, normals, kinds, ids)
+        if detail:
+            return RayHits(t, points, normals, kinds, ids, prim, pid)
+        return RayHits(t, None, None, None, None, None, None)
 
     def cast_many(self, casts: Sequence[tuple[Any, Any, float, int]], dynamic: Dynamic) -> list[RayHits]:
         """Many casts in few calls: ``casts[k]`` is ``(origin or origins, directions,
@@ -190,6 +215,14 @@ class RayCaster:
         fans = np.array(single, dtype=np.bool_) & (counts >= FAN_MIN)
         return self._run(ox, oy, d, tmax, excl, bounds, fans, dynamic, FAN_REACH)
 
+    def _geometry(self, dyn: Dynamic) -> tuple:
+        """The static map's and ``dyn``'s arrays and grids, as the compiled kernels take them."""
+        g = self._grid
+        dg = dyn.grid if dyn.grid is not None else _NO_GRID
+        return (self.segments, self.circles, g.start, g.split, g.items, g.gx0, g.gy0, g.h, g.nx, g.ny,
+                dyn.seg, dyn.seg_kind, dyn.seg_id, dyn.circ, dyn.circ_kind, dyn.circ_id,
+                dyn.grid is not None, dg.start, dg.split, dg.items, dg.gx0, dg.gy0, dg.h, dg.nx, dg.ny)
+
     def _run(self, ox, oy, d, tmax, excl, bounds, fans, dyn: Dynamic, reach_max: float) -> RayHits:
         n = len(d)
         d0, d1 = d[:, 0], d[:, 1]
@@ -201,13 +234,8 @@ class RayCaster:
             normals = np.empty((n, 2))
             kinds = np.empty(n, dtype=np.int64)
             ids = np.empty(n, dtype=np.int64)
-            g = self._grid
-            dg = dyn.grid if dyn.grid is not None else _NO_GRID
-            _nb_cast(ox, oy, d0, d1, tmax, excl, self.segments, self.circles,
-                     g.start, g.split, g.items, g.gx0, g.gy0, g.h, g.nx, g.ny,
-                     dyn.seg, dyn.seg_kind, dyn.seg_id, dyn.circ, dyn.circ_kind, dyn.circ_id,
-                     dyn.grid is not None, dg.start, dg.split, dg.items, dg.gx0, dg.gy0, dg.h, dg.nx, dg.ny,
-                     bounds, fans, float(reach_max), t, prim, pid, points, normals, kinds, ids)
+            _nb_cast(ox, oy, d0, d1, tmax, excl, *self._geometry(dyn), bounds, fans, float(reach_max),
+                     t, prim, pid, points, normals, kinds, ids)
             return RayHits(t, points, normals, kinds, ids, prim, pid)
         norm = np.hypot(d0, d1)
         dx, dy = d0 / norm, d1 / norm

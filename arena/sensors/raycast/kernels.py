@@ -421,12 +421,18 @@ if HAVE_NUMBA:
             if ang[q] < ang[q - 1]:
                 drops += 1
                 first = q
+        sang = np.empty(m)
+        sray = np.empty(m, dtype=np.int64)
         if drops == 0 or (drops == 1 and ang[m - 1] <= ang[0]):
-            order = (np.arange(m) + first) % m
+            for q in range(m):    # the rotation starting at `first`
+                src = q + first if q + first < m else q + first - m
+                sang[q] = ang[src]
+                sray[q] = ray[src]
         else:
             order = np.argsort(ang[:m])
-        sang = ang[:m][order]
-        sray = ray[:m][order]
+            for q in range(m):
+                sang[q] = ang[order[q]]
+                sray[q] = ray[order[q]]
         # candidates: the cells within reach of both grids (or every moving primitive)
         keys = np.empty(64, dtype=np.int64)
         keys, nk = _nb_gather(keys, 0, px, py, tm_all, start, split, items, gx0, gy0, h, nx, ny, 0,
@@ -555,67 +561,58 @@ if HAVE_NUMBA:
         return True
 
     @_jit
-    def _nb_cast(ox, oy, rx, ry, tmax, excl,
-                 seg, circ, start, split, items, gx0, gy0, h, nx, ny,
-                 dseg, dseg_kind, dseg_id, dcirc, dcirc_kind, dcirc_id,
-                 indexed, dstart, dsplit, ditems, dgx0, dgy0, dh, dnx, dny, bounds, fans, reach_max,
-                 out_t, out_p, out_i, out_pt, out_n, out_kind, out_id):
-        """Nearest hits of a batch of casts: cast ``s`` is rays ``bounds[s]:bounds[s + 1]``,
-        swept from its one origin when ``fans[s]``, else marched ray by ray. ``(rx, ry)`` are
-        the rays' directions, normalised here as the numpy backend does (``d / hypot(d)``)."""
-        dx = np.empty(rx.shape[0])
-        dy = np.empty(rx.shape[0])
-        for r in range(rx.shape[0]):
-            norm = np.hypot(rx[r], ry[r])
-            dx[r] = rx[r] / norm
-            dy[r] = ry[r] / norm
-        out_t[:] = np.inf
-        out_p[:] = -1
-        out_i[:] = -1
-        for sc in range(fans.shape[0]):
-            a, b = bounds[sc], bounds[sc + 1]
-            # one origin and few primitives in reach: sweep them (the same hits as marching)
-            if fans[sc] and _nb_fan(ox[a], oy[a], dx[a:b], dy[a:b], tmax[a:b], excl[a:b], seg, circ, start,
-                                    split, items, gx0, gy0, h, nx, ny, dseg, dseg_kind, dseg_id, dcirc,
-                                    dcirc_kind, dcirc_id, indexed, dstart, dsplit, ditems, dgx0, dgy0, dh,
-                                    dnx, dny, reach_max, out_t[a:b], out_p[a:b], out_i[a:b]):
-                continue
-            # the static map: march its bucket grid
-            if nx > 0:
-                _nb_march_static(ox[a:b], oy[a:b], dx[a:b], dy[a:b], tmax[a:b], excl[a:b], start, split, items,
-                                 gx0, gy0, h, nx, ny, seg, circ, dseg_kind, dseg_id, dcirc_kind, dcirc_id,
-                                 out_t[a:b], out_p[a:b], out_i[a:b])
-            # robots and movable objects: march their grid, or test every one
-            if indexed:
-                if dnx > 0:
-                    _nb_march_dynamic(ox[a:b], oy[a:b], dx[a:b], dy[a:b], tmax[a:b], excl[a:b], dstart, dsplit,
-                                      ditems, dgx0, dgy0, dh, dnx, dny, dseg, dcirc, dseg_kind, dseg_id,
-                                      dcirc_kind, dcirc_id, out_t[a:b], out_p[a:b], out_i[a:b])
-                continue
-            for r in range(a, b):
-                px, py, vx, vy, tm = ox[r], oy[r], dx[r], dy[r], tmax[r]
-                best = out_t[r]
-                bp = out_p[r]
-                bi = out_i[r]
-                for j in range(dseg.shape[0]):
-                    if dseg_kind[j] == 3 and dseg_id[j] == excl[r]:
-                        continue
-                    t = _nb_seg_t(px, py, vx, vy, dseg[j, 0], dseg[j, 1], dseg[j, 2], dseg[j, 3])
-                    if t <= tm and t < best:
-                        best = t
-                        bp = 2
-                        bi = j
-                for j in range(dcirc.shape[0]):
-                    if dcirc_kind[j] == 3 and dcirc_id[j] == excl[r]:
-                        continue
-                    t = _nb_circ_t(px, py, vx, vy, dcirc[j, 0], dcirc[j, 1], dcirc[j, 2])
-                    if t <= tm and t < best:
-                        best = t
-                        bp = 3
-                        bi = j
-                out_t[r] = best
-                out_p[r] = bp
-                out_i[r] = bi
+    def _nb_cast_one(ox, oy, dx, dy, tmax, excl, fan,
+                     seg, circ, start, split, items, gx0, gy0, h, nx, ny,
+                     dseg, dseg_kind, dseg_id, dcirc, dcirc_kind, dcirc_id,
+                     indexed, dstart, dsplit, ditems, dgx0, dgy0, dh, dnx, dny, reach_max, out_t, out_p, out_i):
+        """Nearest hits of one cast (unit directions ``(dx, dy)``), into ``out_*`` (set to
+        ``inf, -1, -1`` by the caller): swept from its one origin when ``fan`` and few
+        primitives are in reach, else marched ray by ray."""
+        # one origin and few primitives in reach: sweep them (the same hits as marching)
+        if fan and _nb_fan(ox[0], oy[0], dx, dy, tmax, excl, seg, circ, start, split, items, gx0, gy0, h, nx, ny,
+                           dseg, dseg_kind, dseg_id, dcirc, dcirc_kind, dcirc_id, indexed, dstart, dsplit, ditems,
+                           dgx0, dgy0, dh, dnx, dny, reach_max, out_t, out_p, out_i):
+            return
+        # the static map: march its bucket grid
+        if nx > 0:
+            _nb_march_static(ox, oy, dx, dy, tmax, excl, start, split, items, gx0, gy0, h, nx, ny, seg, circ,
+                             dseg_kind, dseg_id, dcirc_kind, dcirc_id, out_t, out_p, out_i)
+        # robots and movable objects: march their grid, or test every one
+        if indexed:
+            if dnx > 0:
+                _nb_march_dynamic(ox, oy, dx, dy, tmax, excl, dstart, dsplit, ditems, dgx0, dgy0, dh, dnx, dny,
+                                  dseg, dcirc, dseg_kind, dseg_id, dcirc_kind, dcirc_id, out_t, out_p, out_i)
+            return
+        for r in range(ox.shape[0]):
+            px, py, vx, vy, tm = ox[r], oy[r], dx[r], dy[r], tmax[r]
+            best = out_t[r]
+            bp = out_p[r]
+            bi = out_i[r]
+            for j in range(dseg.shape[0]):
+                if dseg_kind[j] == 3 and dseg_id[j] == excl[r]:
+                    continue
+                t = _nb_seg_t(px, py, vx, vy, dseg[j, 0], dseg[j, 1], dseg[j, 2], dseg[j, 3])
+                if t <= tm and t < best:
+                    best = t
+                    bp = 2
+                    bi = j
+            for j in range(dcirc.shape[0]):
+                if dcirc_kind[j] == 3 and dcirc_id[j] == excl[r]:
+                    continue
+                t = _nb_circ_t(px, py, vx, vy, dcirc[j, 0], dcirc[j, 1], dcirc[j, 2])
+                if t <= tm and t < best:
+                    best = t
+                    bp = 3
+                    bi = j
+            out_t[r] = best
+            out_p[r] = bp
+            out_i[r] = bi
+
+    @_jit
+    def _nb_hit_detail(ox, oy, dx, dy, out_t, out_p, out_i, seg, circ, dseg, dseg_kind, dseg_id,
+                       dcirc, dcirc_kind, dcirc_id, out_pt, out_n, out_kind, out_id):
+        """Each ray's hit point, unit normal facing its origin, kind and id from its nearest
+        hit ``(out_t, out_p, out_i)`` (NaN, NaN, NONE, -1 where nothing was hit)."""
         for r in range(ox.shape[0]):
             px, py, vx, vy = ox[r], oy[r], dx[r], dy[r]
             best = out_t[r]
@@ -664,3 +661,118 @@ if HAVE_NUMBA:
             else:
                 out_kind[r] = dcirc_kind[bi]
                 out_id[r] = dcirc_id[bi]
+
+    @_jit
+    def _nb_cast(ox, oy, rx, ry, tmax, excl,
+                 seg, circ, start, split, items, gx0, gy0, h, nx, ny,
+                 dseg, dseg_kind, dseg_id, dcirc, dcirc_kind, dcirc_id,
+                 indexed, dstart, dsplit, ditems, dgx0, dgy0, dh, dnx, dny, bounds, fans, reach_max,
+                 out_t, out_p, out_i, out_pt, out_n, out_kind, out_id):
+        """Nearest hits of a batch of casts: cast ``s`` is rays ``bounds[s]:bounds[s + 1]``,
+        swept from its one origin when ``fans[s]``, else marched ray by ray. ``(rx, ry)`` are
+        the rays' directions, normalised here as the numpy backend does (``d / hypot(d)``)."""
+        dx = np.empty(rx.shape[0])
+        dy = np.empty(rx.shape[0])
+        for r in range(rx.shape[0]):
+            norm = np.hypot(rx[r], ry[r])
+            dx[r] = rx[r] / norm
+            dy[r] = ry[r] / norm
+        out_t[:] = np.inf
+        out_p[:] = -1
+        out_i[:] = -1
+        for sc in range(fans.shape[0]):
+            a, b = bounds[sc], bounds[sc + 1]
+            _nb_cast_one(ox[a:b], oy[a:b], dx[a:b], dy[a:b], tmax[a:b], excl[a:b], fans[sc],
+                         seg, circ, start, split, items, gx0, gy0, h, nx, ny,
+                         dseg, dseg_kind, dseg_id, dcirc, dcirc_kind, dcirc_id,
+                         indexed, dstart, dsplit, ditems, dgx0, dgy0, dh, dnx, dny, reach_max,
+                         out_t[a:b], out_p[a:b], out_i[a:b])
+        _nb_hit_detail(ox, oy, dx, dy, out_t, out_p, out_i, seg, circ, dseg, dseg_kind, dseg_id,
+                       dcirc, dcirc_kind, dcirc_id, out_pt, out_n, out_kind, out_id)
+
+    @_jit
+    def _nb_cast_scans(px, py, cs, sn, ux, uy, per_ray_origin, tmax_s, excl_s, fan,
+                       seg, circ, start, split, items, gx0, gy0, h, nx, ny,
+                       dseg, dseg_kind, dseg_id, dcirc, dcirc_kind, dcirc_id,
+                       indexed, dstart, dsplit, ditems, dgx0, dgy0, dh, dnx, dny, reach_max, detail,
+                       out_t, out_p, out_i, out_pt, out_n, out_kind, out_id):
+        """``S`` scans of ``R`` rays each (``R = out_t.shape[0] // S``), their rays built here.
+
+        Scan ``k``'s ray ``i`` starts at ``(px, py)[k]`` (``per_ray_origin``: at ``[k * R + i]``)
+        and points along the table direction ``(ux, uy)[i]`` turned by ``(cs, sn)[k]``
+        (``c·ux - s·uy, s·ux + c·uy``, as numpy turns them; ``cs`` empty: along ``(ux, uy)[k * R + i]``
+        as given), normalised as :func:`_nb_cast` does; it reaches ``tmax_s[k]`` and ignores
+        robot ``excl_s[k]``. Each scan is :func:`_nb_cast_one` of its rays (swept when ``fan``
+        and it has one origin), so its hits are bit for bit :func:`_nb_cast`'s of the same rays.
+        The hit details (points, normals, kinds, ids) are filled only with ``detail``, the
+        families and indices of the hits only when ``out_p`` and ``out_i`` are not empty."""
+        count = tmax_s.shape[0]
+        rays = out_t.shape[0] // max(count, 1)
+        turn = cs.shape[0] > 0
+        swept = False
+        if fan and not per_ray_origin:
+            swept = True
+        sx = np.empty(rays)
+        sy = np.empty(rays)
+        dx = np.empty(rays)
+        dy = np.empty(rays)
+        tm = np.empty(rays)
+        ex = np.empty(rays, dtype=np.int64)
+        keep = out_p.shape[0] > 0
+        bp = np.empty(rays, dtype=np.int64)     # this scan's families and indices (out_p, out_i when kept)
+        bi = np.empty(rays, dtype=np.int64)
+        out_t[:] = np.inf
+        for k in range(count):
+            a = k * rays
+            c = 1.0
+            s = 0.0
+            if turn:
+                c = cs[k]
+                s = sn[k]
+            for i in range(rays):
+                if turn:
+                    vx = c * ux[i] - s * uy[i]
+                    vy = s * ux[i] + c * uy[i]
+                else:
+                    vx = ux[a + i]
+                    vy = uy[a + i]
+                norm = np.hypot(vx, vy)
+                dx[i] = vx / norm
+                dy[i] = vy / norm
+                if per_ray_origin:
+                    sx[i] = px[a + i]
+                    sy[i] = py[a + i]
+                else:
+                    sx[i] = px[k]
+                    sy[i] = py[k]
+                tm[i] = tmax_s[k]
+                ex[i] = excl_s[k]
+            b = a + rays
+            bp[:] = -1
+            bi[:] = -1
+            _nb_cast_one(sx, sy, dx, dy, tm, ex, swept,
+                         seg, circ, start, split, items, gx0, gy0, h, nx, ny,
+                         dseg, dseg_kind, dseg_id, dcirc, dcirc_kind, dcirc_id,
+                         indexed, dstart, dsplit, ditems, dgx0, dgy0, dh, dnx, dny, reach_max,
+                         out_t[a:b], bp, bi)
+            if keep:
+                out_p[a:b] = bp
+                out_i[a:b] = bi
+            if detail:
+                _nb_hit_detail(sx, sy, dx, dy, out_t[a:b], bp, bi, seg, circ, dseg, dseg_kind,
+                               dseg_id, dcirc, dcirc_kind, dcirc_id, out_pt[a:b], out_n[a:b], out_kind[a:b],
+                               out_id[a:b])
+
+    @_jit
+    def _nb_limit_rows(out, lo, hi):
+        """In place: finite ranges of row ``k`` nearer than ``lo[k]`` read ``lo[k]``, those
+        beyond ``hi[k]`` ``inf`` (``np.maximum`` where finite, then ``out[out > hi] = inf``)."""
+        for k in range(out.shape[0]):
+            a, b = lo[k], hi[k]
+            for i in range(out.shape[1]):
+                v = out[k, i]
+                if math.isfinite(v) and not v > a:    # np.maximum(v, a) is a unless v > a (-0.0 and 0.0: a)
+                    v = a
+                if v > b:
+                    v = np.inf
+                out[k, i] = v
