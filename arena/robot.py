@@ -54,7 +54,9 @@ class Robot:
         #: every goal, reached in order; ``goal`` is the current one (None once all are reached
         #: or when there is none), ``goal_times[k]`` the time goal ``k`` was reached
         self.goals: tuple[tuple[float, float], ...] = spec.goal_sequence
-        self.goal: tuple[float, float] | None = self.goals[0] if self.goals else None
+        #: the swarm keeping this robot's state in arrays (arena.sim.swarm), or None
+        self._swarm: Any = None
+        self._goal: tuple[float, float] | None = self.goals[0] if self.goals else None
         self.goal_index = 0
         self.goal_times: list[float | None] = [None] * len(self.goals)
         self.start = spec.pose
@@ -96,17 +98,17 @@ class Robot:
             SENSORS.get(sensor.type)(sensor.name, sensor.params, rng)
             for sensor, rng in zip(model.sensors, sensor_rngs)
         ]
-        self.controller: Controller | None = None
-        self.controller_period = 1
+        self._controller: Controller | None = None
+        self._controller_period = 1
         # outcome bookkeeping
-        self.status = "running"
+        self._status = "running"
         self.reason = ""
         self.time_to_goal: float | None = None
-        self.path_length = 0.0
+        self._path_length = 0.0
         self.collisions = 0
         self.error: str | None = None
         self.last_command: Any = None
-        self.last_finite_pose = (self.start.x, self.start.y, self.start.theta)
+        self._last_finite_pose = (self.start.x, self.start.y, self.start.theta)
 
     @property
     def pose(self) -> tuple[float, float, float]:
@@ -195,9 +197,80 @@ class Robot:
         self.drive.stop()
         self.apply_twist(0.0, 0.0, 0.0)
 
-    #: the pose at the end of the last step (finite: the simulation checks every pose it reads);
-    #: the robot's ``path_length`` grows by the distance from it to each new pose
-    last_finite_pose: tuple[float, float, float]
+    # what a swarm (arena.sim.swarm) keeps in arrays: set through these properties, which tell it
+    @property
+    def status(self) -> str:
+        """``"running"`` or how the robot's run ended (:data:`arena.controller.STATUSES`)."""
+        return self._status
+
+    @status.setter
+    def status(self, value: str) -> None:
+        self._status = value
+        if self._swarm is not None:
+            self._swarm.changed(self.index)
+
+    @property
+    def goal(self) -> tuple[float, float] | None:
+        """The current goal ``(x, y)`` (None: none, or all reached)."""
+        return self._goal
+
+    @goal.setter
+    def goal(self, value: tuple[float, float] | None) -> None:
+        self._goal = value
+        if self._swarm is not None:
+            self._swarm.changed(self.index)
+
+    @property
+    def controller(self) -> Controller | None:
+        """The controller called at its rate (None: none; an agent or teleop drives it)."""
+        return self._controller
+
+    @controller.setter
+    def controller(self, value: Controller | None) -> None:
+        self._controller = value
+        if self._swarm is not None:
+            self._swarm.changed(self.index)
+
+    @property
+    def controller_period(self) -> int:
+        """Steps between the controller's calls (it is called when ``steps % period == 0``)."""
+        return self._controller_period
+
+    @controller_period.setter
+    def controller_period(self, value: int) -> None:
+        self._controller_period = value
+        if self._swarm is not None:
+            self._swarm.changed(self.index)
+
+    @property
+    def path_length(self) -> float:
+        """[m] the distance travelled: the sum of the steps between the poses read after each step."""
+        swarm = self._swarm
+        return self._path_length if swarm is None else float(swarm.path[self.index])
+
+    @path_length.setter
+    def path_length(self, value: float) -> None:
+        if self._swarm is None:
+            self._path_length = value
+        else:
+            self._swarm.path[self.index] = value
+
+    @property
+    def last_finite_pose(self) -> tuple[float, float, float]:
+        """The pose at the end of the last step (finite: the simulation checks every pose it
+        reads); ``path_length`` grows by the distance from it to each new pose."""
+        swarm = self._swarm
+        if swarm is None:
+            return self._last_finite_pose
+        x, y, th = swarm.last[:, self.index].tolist()
+        return (x, y, th)
+
+    @last_finite_pose.setter
+    def last_finite_pose(self, value: tuple[float, float, float]) -> None:
+        if self._swarm is None:
+            self._last_finite_pose = value
+        else:
+            self._swarm.last[:, self.index] = value
 
     def sensor_specs(self) -> dict[str, SensorSpec]:
         """Sensor name -> its spec (a read-only mapping of its keys, ``type`` among them)."""

@@ -94,14 +94,20 @@ def swarm_scenario(n: int, lidar: bool, n_boxes: int = 200, seed: int = 0,
 
 def _timed(fn: Callable[[], None], chunk: int, min_time: float, max_steps: int) -> tuple[int, float]:
     """Call ``fn`` in chunks of ``chunk`` until ``min_time`` has passed; (calls, seconds)."""
-    n, t0 = 0, time.perf_counter()
+    n, _, wall = _timed_cpu(fn, chunk, min_time, max_steps)
+    return n, wall
+
+
+def _timed_cpu(fn: Callable[[], None], chunk: int, min_time: float, max_steps: int) -> tuple[int, float, float]:
+    """:func:`_timed` with the CPU time too: (calls, CPU seconds, wall seconds)."""
+    n, t0, c0 = 0, time.perf_counter(), time.process_time()
     while True:
         for _ in range(chunk):
             fn()
         n += chunk
         wall = time.perf_counter() - t0
         if wall >= min_time or n >= max_steps:
-            return n, wall
+            return n, time.process_time() - c0, wall
 
 
 def bench_swarm(n: int, lidar: bool, min_time: float, controller_rate: float | None = None) -> dict[str, float]:
@@ -111,7 +117,7 @@ def bench_swarm(n: int, lidar: bool, min_time: float, controller_rate: float | N
     load = time.perf_counter() - t0
     for _ in range(20):   # warm-up: two lidar rounds (numba's compiled code is cached on disk)
         sim.step()
-    steps, wall = _timed(sim.step, 10, min_time, 100_000)
+    steps, cpu, wall = _timed_cpu(sim.step, 10, min_time, 100_000)
     space, sub = sim.world.space, sim.substeps
     h = sim.dt / sub
 
@@ -121,6 +127,7 @@ def bench_swarm(n: int, lidar: bool, min_time: float, controller_rate: float | N
     base_steps, base = _timed(bare, 10, min(min_time, 2.0), steps)
     sps = steps / wall
     return {"robots": n, "lidar": lidar, "load": load, "steps_per_s": sps, "rtf": sps * sim.dt,
+            "rtf_cpu": steps / cpu * sim.dt,
             "us_robot_step": 1e6 / (sps * n), "pymunk_sps": base_steps / base,
             "vs_pymunk": (base / base_steps) / (wall / steps)}
 
@@ -139,12 +146,14 @@ def run_robots(counts: tuple[int, ...], min_time: float, controller_rate: float 
             target = TARGET_RTF.get((n, lidar))
             mark = "" if target is None else f">= {target:g}: {'met' if r['rtf'] >= target else 'MISSED'}"
             print(f"  N={n:5d} lidar={'yes' if lidar else 'no ':3s} load {r['load']:6.2f} s  "
-                  f"{r['steps_per_s']:10,.1f} steps/s  RTF {r['rtf']:9.3f}  {r['us_robot_step']:8.1f} us/robot-step  "
+                  f"{r['steps_per_s']:10,.1f} steps/s  RTF {r['rtf']:9.3f} (CPU time {r['rtf_cpu']:9.3f})  "
+                  f"{r['us_robot_step']:8.1f} us/robot-step  "
                   f"pymunk {r['pymunk_sps']:9,.0f} steps/s  vs pymunk {r['vs_pymunk']:.3f}  {mark}", flush=True)
     print()
-    print_table(("robots", "lidar", "load s", "steps/s", "RTF", "us/robot-step", "bare pymunk steps/s", "vs pymunk"),
+    print_table(("robots", "lidar", "load s", "steps/s", "RTF", "RTF (CPU time)", "us/robot-step", "bare pymunk steps/s",
+                 "vs pymunk"),
                 [(str(r["robots"]), "yes" if r["lidar"] else "no", f"{r['load']:.2f}", f"{r['steps_per_s']:,.1f}",
-                  f"{r['rtf']:,.3f}", f"{r['us_robot_step']:,.1f}", f"{r['pymunk_sps']:,.0f}",
+                  f"{r['rtf']:,.3f}", f"{r['rtf_cpu']:,.3f}", f"{r['us_robot_step']:,.1f}", f"{r['pymunk_sps']:,.0f}",
                   f"{r['vs_pymunk']:.3f}") for r in rows])
     return rows
 
@@ -386,10 +395,10 @@ PROFILE_CATEGORIES = {
     "physics (pymunk)": (("pymunk/space.py", "step"),),
     "controllers (obs + step + command)": (("sim/control.py", "_run_controller"),),
     "drives (update + twist)": (("drives/base.py", "update"), ("robot.py", "apply_twist"),
-                                ("sim/bodies.py", "drive")),
-    "poses read (once per step)": (("robot.py", "read_pose"), ("sim/bodies.py", "poses")),
-    "sensing: lidar rays and reading": (("sensors/range.py", "sample"),),
-    "recording (trajectory)": (("sim/results.py", "_record"),),
+                                ("sim/bodies.py", "drive_rows")),
+    "poses read (once per step)": (("robot.py", "read_pose"), ("sim/bodies.py", "pose_arrays")),
+    "sensing (every sensor due)": (("sim/swarm.py", "_sense"),),
+    "recording (trajectory)": (("sim/results.py", "_record"), ("sim/swarm.py", "record")),
 }
 
 

@@ -1,8 +1,12 @@
 """The control path for many robots: batched bodies, lazy observations, controller rates.
 
 - the batched path (:class:`arena.sim.bodies.BodyBatch`: poses read and control velocities
-  written for all robots at once, path lengths as arrays) gives the scalar path's results
-  to the last bit, on random swarms of every drive (property test);
+  written for all robots at once; :class:`arena.sim.swarm.Swarm`: parked drives, path
+  lengths, goal checks, sensor plans and trajectories as arrays) gives the scalar path's
+  results to the last bit, on random swarms of every drive, with goals, recording rates,
+  teleop, noise switched on and off, controllers taken away and drives read between steps
+  (property test);
+- parked drives are not called, and what they give when read is what the calls give;
 - a controller with a rate is called exactly every ``round(1 / (rate dt))`` steps, and its
   last command holds in between;
 - an observation is built lazily and still shows the moment it was made, also when the
@@ -65,7 +69,8 @@ class Wander(Controller):
 
 def swarm(n: int, seed: int, kinds: list[str]) -> dict[str, Any]:
     """``n`` robots of ``kinds`` crowded on a small floor with walls, boxes and a movable box,
-    with random limits, noise, ideal kinematics and sensors."""
+    with random limits, noise, ideal kinematics, sensors, goals (some reached, some in
+    sequence) and recording rates."""
     rng = np.random.default_rng(seed)
     side = int(math.ceil(math.sqrt(n)))
     robots = []
@@ -83,12 +88,18 @@ def swarm(n: int, seed: int, kinds: list[str]) -> dict[str, Any]:
             sensors.append({"name": "enc", "type": "encoders"})
         if rng.random() < 0.5:
             sensors.append({"name": "bump", "type": "bump_ring", "count": 4})
-        robots.append({"name": f"r{i}", "pose": [0.8 + 0.55 * (i % side), 0.8 + 0.55 * (i // side),
-                                                 float(rng.uniform(-180, 180))],
-                       "model": {"shape": {"type": "circle", "radius": 0.2}, "mass": float(rng.uniform(0.5, 3)),
-                                 "max_accel": float(rng.uniform(1, 30)), "drive": drive, "sensors": sensors}})
+        x, y = 0.8 + 0.55 * (i % side), 0.8 + 0.55 * (i // side)
+        robot = {"name": f"r{i}", "pose": [x, y, float(rng.uniform(-180, 180))],
+                 "model": {"shape": {"type": "circle", "radius": 0.2}, "mass": float(rng.uniform(0.5, 3)),
+                           "max_accel": float(rng.uniform(1, 30)), "drive": drive, "sensors": sensors}}
+        if rng.random() < 0.5:   # goals near the start: some are reached on the way, one after another
+            goals = [[x + float(rng.uniform(-0.15, 0.15)), y + float(rng.uniform(-0.15, 0.15))]
+                     for _ in range(int(rng.integers(1, 4)))]
+            robot["goals" if len(goals) > 1 else "goal"] = goals if len(goals) > 1 else goals[0]
+        robots.append(robot)
     size = 1.6 + 0.55 * side
-    return {"name": "swarm", "seed": seed, "dt": 0.02, "max_time": 1.2, "record": {"rate": 25},
+    record = {"rate": float(rng.choice([7.0, 25.0, 50.0])), "max_points": int(rng.choice([16, 20000]))}
+    return {"name": "swarm", "seed": seed, "dt": 0.02, "max_time": 1.2, "record": record, "goal_tolerance": 0.06,
             "world": {"size": [size, size], "obstacles": [
                 {"type": "circle", "center": [size - 0.3, size - 0.3], "radius": 0.12},
                 {"type": "rect", "center": [size - 0.3, 0.3], "size": [0.2, 0.2], "movable": True, "mass": 0.3}]},
@@ -105,8 +116,27 @@ def run(doc: dict[str, Any], batch: bool, seed: int) -> tuple[str, list[bytes]]:
                             done_at=0.5 if u < 0.1 else None, raise_at=0.7 if 0.1 <= u < 0.15 else None)
         rate = [None, None, 10.0, 25.0][int(rng.integers(4))]
         sim.attach_controller(robot, controller, rate=rate, rng=np.random.default_rng(seed + 1000 + i))
-    result = sim.run()
-    text = json.dumps(result.to_dict(wall_time=False), sort_keys=True, default=repr)
+    seen = []   # what is read between steps, and changes made between them (teleop, noise, controllers)
+    while sim.running:
+        sim.step()
+        k = sim.steps
+        u = rng.random()
+        robot = sim.robots[int(rng.integers(len(sim.robots)))]
+        if u < 0.1:
+            seen.append((k, robot.drive.limits.steps, robot.drive.limits.clipped_steps,
+                         robot.drive.wheel_angles.tobytes(), robot.path_length, robot.last_finite_pose))
+        elif u < 0.13:
+            sim.teleop[robot.name] = Twist(0.1, -0.5)
+        elif u < 0.16:
+            sim.teleop.pop(robot.name, None)
+        elif u < 0.18:
+            robot.drive.set_noise(0.2 if robot.drive.noise_sigma == 0.0 else 0.0)
+        elif u < 0.19:
+            robot.controller = None
+        elif u < 0.2 and robot.status == "running":
+            robot.drive.command(Twist(-0.1, 0.3))
+    result = sim.result()
+    text = json.dumps([result.to_dict(wall_time=False), seen], sort_keys=True, default=repr)
     raw = [r.trajectory.tobytes() for r in result.robots.values()]
     raw += [robot.drive.wheel_angles.tobytes() for robot in sim.robots]
     raw += [np.array([robot.path_length, *robot.pose]).tobytes() for robot in sim.robots]
@@ -261,3 +291,109 @@ def test_a_batch_reads_what_the_bodies_hold(n):
         poses, x, y, th = sim.bodies.poses()
         assert poses == [r.read_pose() for r in sim.robots]
         assert x.tolist() == [p[0] for p in poses] and th.tolist() == [p[2] for p in poses]
+        assert sim.frame.poses == poses
+
+
+class Hold(Controller):
+    """The same Twist object at every call."""
+
+    def __init__(self, twist: Twist) -> None:
+        self.twist = twist
+
+    def step(self, obs):
+        return self.twist
+
+
+@pytest.mark.parametrize("rate", [None, 10.0])
+def test_a_swarm_parks_its_steady_drives_and_reads_them_as_if_called(rate, monkeypatch):
+    doc = swarm(BATCH_MIN + 3, 11, ["differential", "mecanum"])
+    for robot in doc["robots"]:
+        for key in ("max_wheel_accel", "noise", "ideal"):
+            robot["model"]["drive"].pop(key, None)
+        robot.pop("goal", None), robot.pop("goals", None)
+    sims = [Simulation(scenario_from_dict(doc), batch=batch) for batch in (False, True)]
+    for sim in sims:
+        for i, robot in enumerate(sim.robots):
+            sim.attach_controller(robot, Hold(Twist(0.05 * (i % 5), 0.4 - 0.1 * (i % 7))), rate=rate)
+    for _ in range(7):
+        for sim in sims:
+            sim.step()
+    scalar, batched = sims
+    assert batched.swarm.parked.all()
+    calls = []
+    drive_types = {type(r.drive) for r in batched.robots}
+    for cls in drive_types:
+        monkeypatch.setattr(cls, "update", lambda self, dt, _u=cls.update: calls.append(1) or _u(self, dt))
+    batched.step()      # step 7: no controller due at 10 Hz; every step, each holds its command
+    monkeypatch.undo()
+    scalar.step()
+    assert calls == []
+    for _ in range(13):
+        for sim in sims:
+            sim.step()
+    for a, b in zip(scalar.robots, batched.robots):
+        assert a.drive.limits.steps == b.drive.limits.steps == 21
+        assert a.drive.wheel_angles.tobytes() == b.drive.wheel_angles.tobytes()
+        assert a.pose == b.pose and a.path_length == b.path_length
+
+
+@settings(max_examples=40, deadline=None)
+@given(ops=st.lists(st.tuples(st.sampled_from(["step", "read", "command", "clip", "noise", "angles"]),
+                              st.floats(-0.5, 0.5)), min_size=1, max_size=60),
+       kind=st.sampled_from(["differential", "mecanum"]))
+def test_a_parked_drive_reads_as_the_drive_called_every_step(ops, kind):
+    # one drive called every step, the other parked whenever it can be: every value read agrees
+    from arena.config.schema import Ctx
+    from arena.drives import DRIVES as REGISTRY
+    from arena.drives.parking import ParkingLot
+    spec = REGISTRY.schemas()[kind].check(
+        {k: v for k, v in DRIVES[kind].items() if k != "type"} | {"max_wheel_speed": 10.0}, Ctx(file="test.yaml"))
+    called, parked, lot = REGISTRY.get(kind)(spec), REGISTRY.get(kind)(spec), ParkingLot()
+    seen: list[tuple[Any, Any]] = []
+    for op, value in ops:
+        if op == "step":
+            for drive in (called, parked):
+                if drive is parked and drive._park is not None:
+                    continue
+                drive.update(0.01)
+            lot.ticks += 1
+            if parked._park is None and parked.parkable():
+                parked.park(lot, 0, 0.01)
+        elif op == "read":
+            seen.append(((called.limits.steps, called.limits.clipped_steps, called.limits.summary()),
+                         (parked.limits.steps, parked.limits.clipped_steps, parked.limits.summary())))
+        elif op == "angles":
+            seen.append((called.wheel_angles.tobytes(), parked.wheel_angles.tobytes()))
+        else:
+            command = (Twist(value * 20, value) if op == "clip" else Twist(value, 2 * value))
+            for drive in (called, parked):
+                if op == "noise":
+                    drive.set_noise(0.0)
+                else:
+                    drive.command(command)
+    seen.append(((called.limits.steps, called.wheel_angles.tobytes(), called.velocity),
+                 (parked.limits.steps, parked.wheel_angles.tobytes(), parked.velocity)))
+    for a, b in seen:
+        assert a == b
+    assert lot.woken.count(0) <= len(ops)
+
+
+@settings(max_examples=40, deadline=None)
+@given(max_points=st.integers(2, 9), every=st.integers(1, 4), steps=st.integers(0, 80),
+       columns=st.lists(st.sampled_from([4, 5, 7]), min_size=1, max_size=4))
+def test_a_trajectory_batch_holds_what_each_trajectory_would(max_points, every, steps, columns):
+    from arena.recording import Trajectory, TrajectoryBatch
+    rng = np.random.default_rng(max_points * 1000 + every * 100 + steps)
+    alone = [Trajectory(max_points, every, c) for c in columns]
+    batch = TrajectoryBatch(max_points, every, columns)
+    for k in range(steps):
+        rows = rng.standard_normal((len(columns), 7))
+        for trajectory, row, c in zip(alone, rows, columns):
+            trajectory.maybe_add(k, (0.01 * k, *row[:c - 1]))
+        batch.add(k, 0.01 * k, rows[:, 0], rows[:, 1], rows[:, 2],
+                  [(i, tuple(rows[i, 3:c - 1])) for i, c in enumerate(columns) if c > 4])
+    for i, trajectory in enumerate(alone):
+        track = batch.track(i)
+        assert len(track) == len(trajectory) and track.every == trajectory.every
+        assert track.array().tobytes() == trajectory.array().tobytes()
+        assert track.array().shape == trajectory.array().shape

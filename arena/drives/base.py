@@ -41,6 +41,7 @@ from ..errors import ControllerError
 from ..kinematics import general_fk
 from .limits import Limits
 from .memo import same_state
+from .parking import Parking
 
 __all__ = ["Drive", "common_fields", "NOISE_DEFAULT"]
 
@@ -74,7 +75,7 @@ def common_fields() -> dict[str, Field]:
     }
 
 
-class Drive:
+class Drive(Parking):
     """Base of all drives: the contract (:meth:`targets`, :meth:`twist`, :meth:`state_key`,
     and :meth:`advance` for drives with moving state) and the mechanism around it."""
 
@@ -108,8 +109,7 @@ class Drive:
         self.set_noise(float(noise["sigma"]), float(noise["slip"]))
         #: the drive's random stream (the simulation gives each robot's drive its own)
         self.rng: np.random.Generator | None = None
-        #: which limits cut the commands, on how many steps (:class:`~arena.drives.limits.Limits`)
-        self.limits = Limits()
+        self._limits = Limits()
         self._clips: list[tuple[str, float, str]] = []     # limits hit by the command being turned
         self._target_clips: tuple = ()   # ... and those of the targets in effect, hit every step
         self._n = n
@@ -148,6 +148,8 @@ class Drive:
         noise-free run of a noise study)."""
         self.noise_sigma, self.noise_slip = float(sigma), float(slip)
         self._noisy = self.noise_sigma > 0.0 or self.noise_slip > 0.0
+        if self._park is not None:
+            self._unpark()
         if hasattr(self, "_last_target"):
             self._set_steady()
 
@@ -209,6 +211,13 @@ class Drive:
         return max(abs(self.twist([s * w for s in signs])[2])
                    for signs in itertools.product((-1.0, 1.0), repeat=min(self._n, 8)))
 
+    @property
+    def limits(self) -> Limits:
+        """Which limits cut the commands, on how many steps (:class:`~arena.drives.limits.Limits`)."""
+        if self._park is not None:
+            self._settle()
+        return self._limits
+
     # wheel state -----------------------------------------------------------------------------------
     @property
     def wheel_speeds(self) -> np.ndarray:
@@ -217,6 +226,8 @@ class Drive:
 
     @wheel_speeds.setter
     def wheel_speeds(self, values: Any) -> None:
+        if self._park is not None:
+            self._unpark()
         self._integrate()
         self._speeds = [float(v) for v in np.asarray(values, dtype=float).reshape(self._n)]
         self._last_target = None
@@ -229,11 +240,19 @@ class Drive:
 
     @wheel_angles.setter
     def wheel_angles(self, values: Any) -> None:
+        if self._park is not None:
+            self._settle()
         self._pending = 0
         self._angles = [float(v) for v in np.asarray(values, dtype=float).reshape(self._n)]
 
     def _integrate(self) -> None:
         """Add the wheel angles of the steady steps not yet integrated, one step at a time."""
+        if self._park is not None:
+            self._settle()
+        if self._pending:
+            self._add_pending()
+
+    def _add_pending(self) -> None:
         k = self._pending
         if k:
             dt, speeds, angles = self._pending_dt, self._speeds, self._angles
@@ -254,6 +273,8 @@ class Drive:
             raise ControllerError(
                 f"{self.type_name} drive expects arena.Twist or {self.command_type.__name__}"
                 f"({', '.join(fields)}), got {command!r}")
+        if self._park is not None:
+            self._unpark()
         last = self._last_command
         if command is last and self._stateless:
             # the very command again, to a drive without state: the targets, feasibility,
@@ -304,6 +325,8 @@ class Drive:
         self._clips.append((limit, float(excess), unit))
 
     def stop(self) -> None:
+        if self._park is not None:
+            self._unpark()
         self._target = [0.0] * self._n
         self._target_clips = ()
         self._held = None
@@ -311,7 +334,9 @@ class Drive:
 
     def update(self, dt: float) -> tuple[float, float, float]:
         """Advance one physics step; returns the body-frame twist ``(vx, vy, omega)``."""
-        limits = self.limits
+        if self._park is not None:
+            self._unpark()
+        limits = self._limits
         limits.steps += 1
         if self._held is not None and not self._fresh:
             self.command(self._held)

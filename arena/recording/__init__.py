@@ -8,6 +8,6 @@ files; the names are all given here.
 
 from .results import RobotResult, RunResult, _finite  # noqa: F401  (_finite: JSON-safe values, for tests)
 from .sensor_log import SensorLog, SensorRecords
-from .trajectory import Trajectory
+from .trajectory import Track, Trajectory, TrajectoryBatch
 
-__all__ = ["Trajectory", "SensorLog", "SensorRecords", "RobotResult", "RunResult"]
+__all__ = ["Trajectory", "TrajectoryBatch", "Track", "SensorLog", "SensorRecords", "RobotResult", "RunResult"]

@@ -64,15 +64,14 @@ class BodyBatch:
         self._body_ids = np.array([r.body.id for r in self.robots], dtype=np.uintp)
         self._control_ids = np.array([r.control_body.id for r in self.robots], dtype=np.uintp)
         self._rows = np.full(n, -1, dtype=np.intp)
+        self._rows_at: slice | np.ndarray | None = None
+        self._control_rows_at: slice | np.ndarray | None = None
         self._control_rows = np.full(n, -1, dtype=np.intp)
         #: the world velocity each robot's control body was last given with a step (inf:
         #: unknown), the arrays of Robot._last_wx, _last_wy and _last_w
         self.last_wx = np.array([r._last_wx for r in self.robots], dtype=float)
         self.last_wy = np.array([r._last_wy for r in self.robots], dtype=float)
         self.last_w = np.array([r._last_w for r in self.robots], dtype=float)
-        #: each robot's position at the end of the last step, for its path length
-        self.last_x = np.array([r.last_finite_pose[0] for r in self.robots], dtype=float)
-        self.last_y = np.array([r.last_finite_pose[1] for r in self.robots], dtype=float)
         self.accel_cap = np.array([r.max_accel for r in self.robots], dtype=float)
         self.angular_cap = np.array([r.max_angular_accel for r in self.robots], dtype=float)
 
@@ -82,6 +81,11 @@ class BodyBatch:
         row_of = {int(i): k for k, i in enumerate(ids.tolist())}
         self._rows[:] = [row_of.get(int(i), -1) for i in self._body_ids.tolist()]
         self._control_rows[:] = [row_of.get(int(i), -1) for i in self._control_ids.tolist()]
+        #: the rows of the robots' bodies as a slice when they are evenly spaced (pymunk keeps
+        #: the order bodies were added in: body, control body, body...), else the index array;
+        #: None when a robot is out of the physics
+        self._rows_at = _as_slice(self._rows)
+        self._control_rows_at = _as_slice(self._control_rows)
 
     def _read(self) -> np.ndarray:
         """Every body's float record ``(angle, x, y)`` in pymunk's order, rows mapped."""
@@ -96,47 +100,63 @@ class BodyBatch:
     def poses(self) -> tuple[list[tuple[float, float, float]], np.ndarray, np.ndarray, np.ndarray]:
         """Every robot's pose ``(x, y, theta)`` now, as :meth:`Robot.read_pose` gives it, and
         the same values as arrays ``x, y, theta``."""
-        records = self._read()
-        rows = self._rows
-        if rows.min() < 0:   # a robot out of the physics: read from its body
-            picked = np.array([records[k] if k >= 0 else _record(r, self._x_at, self._th_at, self._pose_stride)
-                               for k, r in zip(rows.tolist(), self.robots)])
-        else:
-            picked = records[rows]
-        x, y, th = picked[:, self._x_at], picked[:, self._x_at + 1], picked[:, self._th_at]
+        x, y, th = self.pose_arrays()
         return list(zip(x.tolist(), y.tolist(), th.tolist())), x, y, th
+
+    def pose_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Every robot's pose now as new arrays ``x, y, theta`` (:meth:`Robot.read_pose`'s values)."""
+        records = self._read()
+        rows = self._rows_at
+        if rows is None:   # a robot out of the physics: read from its body
+            picked = np.array([records[k] if k >= 0 else _record(r, self._x_at, self._th_at, self._pose_stride)
+                               for k, r in zip(self._rows.tolist(), self.robots)])
+            return picked[:, self._x_at], picked[:, self._x_at + 1], picked[:, self._th_at]
+        # a column each, copied (the buffer is read again next time)
+        return records[rows, self._x_at].copy(), records[rows, self._x_at + 1].copy(), records[rows, self._th_at].copy()
 
     def drive(self, indices: list[int], twists: list[tuple[float, float, float]], dt: float) -> None:
         """:meth:`Robot.apply_twist` ``(*twists[k], dt)`` for the robots ``indices`` (none of
         them ideal), all at once."""
-        if not indices:
-            return
+        mask = np.zeros(len(self.robots), dtype=bool)
+        mask[indices] = True
+        rows = np.zeros((len(self.robots), 3))
+        if indices:
+            rows[indices] = twists
+        self.drive_rows(mask, rows, dt)
+
+    def drive_rows(self, mask: np.ndarray, twists: np.ndarray, dt: float) -> None:
+        """:meth:`Robot.apply_twist` ``(*twists[i], dt)`` for each robot ``i`` of ``mask``
+        (none of them ideal), all at once."""
         # every robot driven (the common case): whole arrays instead of picked rows
-        idx: slice | np.ndarray = slice(None) if len(indices) == len(self.robots) else np.array(indices, dtype=np.intp)
+        idx: slice | np.ndarray = slice(None) if mask.all() else np.flatnonzero(mask)
+        if not isinstance(idx, slice) and not len(idx):
+            return
         records = self._read()
         crows = self._control_rows[idx]
         rows = self._rows[idx]
         if rows.min() < 0 or crows.min() < 0:   # not in the physics (cannot be while running): one by one
-            for i, twist in zip(indices, twists):
-                self._drive_one(i, twist, dt)
+            for i in np.arange(len(self.robots))[idx].tolist():
+                self._drive_one(i, tuple(twists[i].tolist()), dt)
             return
+        if isinstance(idx, slice):   # every robot: the rows as slices when they are evenly spaced
+            rows, crows = self._rows_at, self._control_rows_at  # type: ignore[assignment]
         th = records[rows, self._th_at].tolist()
-        c = np.array(list(map(math.cos, th)))
-        s = np.array(list(map(math.sin, th)))
-        tw = np.array(twists, dtype=float).reshape(-1, 3)
+        n = len(th)
+        c = np.fromiter(map(math.cos, th), dtype=float, count=n)
+        s = np.fromiter(map(math.sin, th), dtype=float, count=n)
+        tw = twists[idx]
         vx, vy, omega = tw[:, 0], tw[:, 1], tw[:, 2]
         wx = c * vx - s * vy
         wy = s * vx + c * vy
         vbuf = self._vbuf
         vbuf.clear()
         pb.get_space_bodies(self.space, _VEL, vbuf)
-        vel = np.frombuffer(vbuf.float_buf(), dtype=np.float64).reshape(-1, self._vel_stride).copy()
+        # the buffer's own memory, changed in place and written back
+        vel = np.frombuffer(vbuf.float_buf(), dtype=np.float64).reshape(-1, self._vel_stride)
         vel[crows, self._vx_at] = wx
         vel[crows, self._vx_at + 1] = wy
         vel[crows, self._w_at] = omega
-        out = pb.Buffer()
-        out.set_float_buf(vel.reshape(-1))
-        pb.set_space_bodies(self.space, _VEL, out)
+        pb.set_space_bodies(self.space, _VEL, vbuf)
         # the acceleration check of Robot.apply_twist, measured from the last command
         with np.errstate(invalid="ignore", over="ignore"):
             dvx, dvy, dw = wx - self.last_wx[idx], wy - self.last_wy[idx], omega - self.last_w[idx]
@@ -144,8 +164,9 @@ class BodyBatch:
             over = (dvx * dvx + dvy * dvy > cap * cap) | (np.abs(dw) > self.angular_cap[idx] * dt)
         self.last_wx[idx], self.last_wy[idx], self.last_w[idx] = wx, wy, omega
         if over.any():
+            indices = np.arange(len(self.robots))[idx]
             for k in np.flatnonzero(over).tolist():
-                i = indices[k]
+                i = int(indices[k])
                 robot = self.robots[i]
                 robot._last_wx = 0.0
                 robot._check_accel(float(wx[k]), float(wy[k]), float(omega[k]), dt)
@@ -166,3 +187,14 @@ def _record(robot: Robot, x_at: int, th_at: int, stride: int) -> np.ndarray:
     out = np.zeros(stride)
     out[x_at], out[x_at + 1], out[th_at] = x, y, th
     return out
+
+
+def _as_slice(rows: np.ndarray) -> slice | np.ndarray | None:
+    """``rows`` as a slice when evenly spaced (pymunk keeps the order bodies were added in:
+    body, control body, body...), else as they are; None when one is absent (-1)."""
+    if not len(rows) or rows.min() < 0:
+        return None
+    step = int(rows[1] - rows[0]) if len(rows) > 1 else 1
+    if step > 0 and np.array_equal(rows, rows[0] + step * np.arange(len(rows))):
+        return slice(int(rows[0]), int(rows[-1]) + 1, step)
+    return rows

@@ -110,14 +110,14 @@ class Control:
         # controller reads them, during the call, when they are what they were at its start.
         # One that outlives the call (kept by the controller: more references than this
         # frame's and getrefcount's own) is completed before the command changes the drive.
-        obs = Observation.lazy(self.t, robot.goal, robot.name, robot.sensors, robot.drive)
+        obs = Observation.lazy(self.t, robot._goal, robot.name, robot.sensors, robot.drive)
         try:
             try:
                 if self.wall_limit is None:
-                    command = robot.controller.step(obs)  # type: ignore[union-attr]
+                    command = robot._controller.step(obs)  # type: ignore[union-attr]
                 else:
                     with time_limit(self._call_limit(), self.wall_limit):
-                        command = robot.controller.step(obs)  # type: ignore[union-attr]
+                        command = robot._controller.step(obs)  # type: ignore[union-attr]
             finally:
                 if _refcount(obs) > 2:
                     obs.freeze()
@@ -147,6 +147,10 @@ class Control:
     def _command(self, robot: Robot, command: Any) -> None:
         if command is None:
             return
+        if command is robot.last_command:
+            drive = robot.drive
+            if drive._park is not None and drive.holds(command):   # parked, held: it changes nothing
+                return
         if isinstance(command, Done):
             status = command.status
             if status == "reached_goal" and not self.goal_reached(robot):

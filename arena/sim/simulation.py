@@ -11,7 +11,7 @@ import numpy as np
 from ..behaviors.movers import Movers
 from ..config.registry import SECTIONS
 from ..config.scenario import ScenarioSpec, scenario_from_dict
-from ..recording import RunResult, SensorLog, Trajectory
+from ..recording import RunResult, SensorLog, Trajectory, TrajectoryBatch
 from ..robot import Robot
 from ..sensors.frame import SensingFrame
 from ..world import COLLISION_ROBOT, World
@@ -20,6 +20,7 @@ from .hooks import Hooks
 from .bodies import BATCH_MIN, BodyBatch
 from .results import Results
 from .substeps import physics_substeps
+from .swarm import ArrayPoseFrame, Swarm
 
 __all__ = ["Simulation"]
 
@@ -96,9 +97,13 @@ class Simulation(Hooks, Control, Results):
         self.world.space.on_collision(COLLISION_ROBOT, None, begin=self._on_robot_contact)
         record = scenario.record
         every = max(1, int(round(1.0 / (record.rate * self.dt))))
+        batched = len(self.robots) >= BATCH_MIN if batch is None else batch
         # drive state (steer, pod/axle angles, slip) rides along as extra trajectory columns
-        self.trajectories = {r.name: Trajectory(record.max_points, every, 4 + len(r.drive.state_columns))
-                             for r in self.robots}
+        columns = [4 + len(r.drive.state_columns) for r in self.robots]
+        #: every robot's trajectory sampled at once (many robots), or None: one by one
+        self.trajectory_batch = TrajectoryBatch(record.max_points, every, columns) if batched else None
+        self.trajectories = ({r.name: self.trajectory_batch.track(r.index) for r in self.robots} if batched else
+                             {r.name: Trajectory(record.max_points, every, c) for r, c in zip(self.robots, columns)})
         self._zones_in: dict[str, frozenset[str]] = {r.name: frozenset(self.world.zones_at(*r.pose[:2]))
                                                      for r in self.robots}
         #: what each registered scenario section present in the file built (``"game"``: the
@@ -113,18 +118,23 @@ class Simulation(Hooks, Control, Results):
         # record: {sensors: true} keeps every reading as it is sampled (sensors.md)
         self.sensor_log: SensorLog | None = SensorLog() if record.sensors else None
         #: what the sensors see each step (arena.sensors.frame), refreshed after every physics step
-        self.frame = SensingFrame(self.world, self.robots)
+        self.frame = (ArrayPoseFrame if batched else SensingFrame)(self.world, self.robots)
         self.frame.update(self.t, self.steps, [robot.read_pose() for robot in self.robots])
         #: the robots' bodies read and driven in batches (many robots), or None: one by one
-        self.bodies: BodyBatch | None = (BodyBatch(self.world.space, self.robots)
-                                         if (len(self.robots) >= BATCH_MIN if batch is None else batch) else None)
+        self.bodies: BodyBatch | None = BodyBatch(self.world.space, self.robots) if batched else None
         frame = self.frame
         for robot in self.robots:   # every sensor samples once at start: the first obs is complete
             for sensor in robot.sensors:
                 sensor.reading = sensor.sample(frame)
                 if self.sensor_log is not None:
                     self._log_reading(robot, sensor)
-            self._record(robot)
+        #: the robots' state in arrays and the batched step (many robots), or None: one by one
+        self.swarm: Swarm | None = Swarm(self) if batched else None
+        if self.swarm is not None:
+            self.swarm.record(0, *self.bodies.pose_arrays())  # type: ignore[union-attr]
+        for robot in self.robots:
+            if self.swarm is None:
+                self._record(robot)
             while robot.status == "running" and self.goal_reached(robot):   # starts on its goal(s)
                 self._reach_goal(robot)
 
@@ -158,7 +168,7 @@ class Simulation(Hooks, Control, Results):
         if self.finished:
             return False
         for r in self.robots:   # called every step by run(): no generator, no property per robot
-            if r.status == "running":
+            if r._status == "running":
                 return True
         return False
 
@@ -181,33 +191,26 @@ class Simulation(Hooks, Control, Results):
         >>> round(sim.t, 6), round(sim.robot("r1").pose[0], 1)
         (1.0, 1.5)
         """
-        # The hot loop of every run: robot.status is compared directly (not the ``running``
-        # property) and per-robot lookups are hoisted.
+        # The hot loop of every run: per-robot lookups are hoisted.
         dt = self.dt
         robots = self.robots
         teleop = self.teleop
         steps = self.steps
-        bodies = self.bodies
         if self.movers is not None:
             self.movers.step(steps, self.t)
-        driven: list[int] = []                            # robots whose twists the batch applies
-        twists: list[tuple[float, float, float]] = []
-        for robot in robots:
-            if robot.status != "running":
-                continue
-            if teleop and robot.name in teleop:
-                self._command(robot, teleop[robot.name])
-            elif robot.controller is not None and steps % robot.controller_period == 0:
-                self._run_controller(robot)
-            if robot.status == "running":
-                twist = robot.drive.update(dt)
-                if bodies is None or robot.ideal:   # an ideal body takes its twist itself, in free space
-                    robot.apply_twist(*twist, dt)
-                else:
-                    driven.append(robot.index)
-                    twists.append(twist)
-        if driven:
-            bodies.drive(driven, twists, dt)  # type: ignore[union-attr]
+        swarm = self.swarm
+        if swarm is not None:
+            swarm.controls(steps, dt)
+        else:
+            for robot in robots:   # the properties' own attributes: this is the hot loop
+                if robot._status != "running":
+                    continue
+                if teleop and robot.name in teleop:
+                    self._command(robot, teleop[robot.name])
+                elif robot._controller is not None and steps % robot._controller_period == 0:
+                    self._run_controller(robot)
+                if robot._status == "running":
+                    robot.apply_twist(*robot.drive.update(dt), dt)
         if self.substeps == 1:
             self.world.space.step(dt)
         else:
@@ -215,52 +218,12 @@ class Simulation(Hooks, Control, Results):
                 self.world.space.step(dt / self.substeps)
         self.steps = steps = steps + 1
         self.t = steps * dt
-        trajectories = self.trajectories
-        try:
-            # Bodies do not move until the next physics step: read each pose once for the
-            # path, sensors, goal check, recording and zones (Robot.pose returns the copy),
-            # and hand the sensors one frame of this step.
-            dx = dy = None
-            if bodies is None:
-                poses = [robot.read_pose() for robot in robots]
-                finite = False
-            else:
-                poses, xs, ys, ths = bodies.poses()
-                finite = bool(np.isfinite(xs + ys + ths).all())
-                if finite:   # the path's steps as arrays (x - last x is the same subtraction)
-                    dx, dy = (xs - bodies.last_x).tolist(), (ys - bodies.last_y).tolist()
-                    bodies.last_x, bodies.last_y = xs, ys
-            if not finite:
-                for i, (x, y, th) in enumerate(poses):
-                    if not math.isfinite(x + y + th):     # NaN or infinite anywhere: the physics diverged
-                        poses[i] = self._diverged(robots[i], (x, y, th))
-                dx = [pose[0] - robot.last_finite_pose[0] for robot, pose in zip(robots, poses)]
-                dy = [pose[1] - robot.last_finite_pose[1] for robot, pose in zip(robots, poses)]
-                if bodies is not None:
-                    bodies.last_x = np.array([pose[0] for pose in poses])
-                    bodies.last_y = np.array([pose[1] for pose in poses])
-            frame = self.frame
-            frame.update(self.t, steps, poses)
-            for robot, pose, step in zip(robots, poses, map(math.hypot, dx, dy)):
-                robot._pose_cache = pose
-                robot.path_length += step        # the path from the last finite pose
-                robot.last_finite_pose = pose
-                for sensor in robot.sensors:
-                    if sensor._after_physics_hook:
-                        sensor.after_physics(frame)
-                    if steps % sensor.period_steps == 0:
-                        sensor.reading = sensor.sample(frame)
-                        if self.sensor_log is not None:
-                            self._log_reading(robot, sensor)
-                if robot.status == "running" and robot.goal is not None and self.goal_reached(robot):
-                    self._reach_goal(robot)
-                if not steps % trajectories[robot.name].every:
-                    self._record(robot)
+        if swarm is not None:
+            swarm.after_physics(steps)
             if self.world.zones:
                 self._update_zones()
-        finally:
-            for robot in robots:
-                robot._pose_cache = None
+        else:
+            self._after_physics(steps)
         for callback in self._callbacks:
             callback(self)
         if self.t >= self.max_time - 1e-9:
@@ -268,6 +231,46 @@ class Simulation(Hooks, Control, Results):
                 if robot.running:
                     self._at_max_time(robot)
             self.finished = True
+
+    def _after_physics(self, steps: int) -> None:
+        """The robots' paths, sensors, goal checks, trajectory samples and zones after a step,
+        one robot at a time (few robots; many: :meth:`Swarm.after_physics`)."""
+        robots = self.robots
+        trajectories = self.trajectories
+        try:
+            # Bodies do not move until the next physics step: read each pose once for the
+            # path, sensors, goal check, recording and zones (Robot.pose returns the copy),
+            # and hand the sensors one frame of this step.
+            poses = [robot.read_pose() for robot in robots]
+            for i, (x, y, th) in enumerate(poses):
+                if not math.isfinite(x + y + th):     # NaN or infinite anywhere: the physics diverged
+                    poses[i] = self._diverged(robots[i], (x, y, th))
+            frame = self.frame
+            frame.update(self.t, steps, poses)
+            for robot, pose in zip(robots, poses):
+                robot._pose_cache = pose
+                last = robot._last_finite_pose
+                robot._path_length += math.hypot(pose[0] - last[0], pose[1] - last[1])  # from the last finite pose
+                robot._last_finite_pose = pose
+            for robot in robots:
+                for sensor in robot.sensors:
+                    if sensor._after_physics_hook:
+                        sensor.after_physics(frame)
+                    if steps % sensor.period_steps == 0:
+                        sensor.reading = sensor.sample(frame)
+                        if self.sensor_log is not None:
+                            self._log_reading(robot, sensor)
+            for robot in robots:
+                if robot._status == "running" and robot._goal is not None and self.goal_reached(robot):
+                    self._reach_goal(robot)
+            for robot in robots:
+                if not steps % trajectories[robot.name].every:
+                    self._record(robot)
+            if self.world.zones:
+                self._update_zones()
+        finally:
+            for robot in robots:
+                robot._pose_cache = None
 
     def run(self, max_time: float | None = None) -> RunResult:
         """Step until every robot is done, the game ends or ``max_time``; return the result."""
