@@ -29,9 +29,9 @@ from ..robot import Robot
 __all__ = ["BodyBatch", "BATCH_MIN"]
 
 #: robots from which a simulation reads and writes its bodies in batches (the two paths
-#: cross between 32 and 64 robots: ``benchmarks/bench_scale.py --only physics`` and
+#: cross between 16 and 24 robots with the swarm step: ``benchmarks/bench_scale.py --only physics`` and
 #: benchmarks/RESULTS.md, *Swarm scale*)
-BATCH_MIN = 64
+BATCH_MIN = 24
 
 _F = pb.BodyFields
 _POSE = _F.BODY_ID | _F.POSITION | _F.ANGLE

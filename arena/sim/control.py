@@ -121,7 +121,8 @@ class Control:
             finally:
                 if _refcount(obs) > 2:
                     obs.freeze()
-            self._command(robot, command)
+            if command is not robot.last_command or robot.drive._park is None or not robot.drive.holds(command):
+                self._command(robot, command)   # (else: parked, given its last command again: nothing changes)
         except KeyboardInterrupt:
             raise
         except BaseException as exc:  # noqa: BLE001 - a user's controller may raise anything: the run goes on
