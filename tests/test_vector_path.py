@@ -397,3 +397,22 @@ def test_a_trajectory_batch_holds_what_each_trajectory_would(max_points, every, 
         assert len(track) == len(trajectory) and track.every == trajectory.every
         assert track.array().tobytes() == trajectory.array().tobytes()
         assert track.array().shape == trajectory.array().shape
+
+
+def test_a_pose_that_diverges_ends_its_robot_alike_on_both_paths():
+    doc = swarm(BATCH_MIN + 2, 13, ["differential", "mecanum"])
+    out = []
+    for batch in (False, True):
+        sim = Simulation(scenario_from_dict(doc), batch=batch)
+        for i, robot in enumerate(sim.robots):
+            sim.attach_controller(robot, Hold(Twist(0.1, 0.2 * (i % 3))))
+        for k in range(40):
+            if k == 10:
+                sim.robots[3].body.velocity = (math.nan, 0.0)
+                sim.robots[7].body.angular_velocity = math.inf
+            sim.step()
+        result = sim.result()
+        assert result.robots["r3"].status == "error" and result.robots["r7"].status == "error"
+        out.append((json.dumps(result.to_dict(wall_time=False), sort_keys=True, default=repr),
+                    [r.trajectory.tobytes() for r in result.robots.values()]))
+    assert out[0] == out[1]
