@@ -9,9 +9,11 @@ beam on a wall does not pass for a gap.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-__all__ = ["discontinuities", "fill_dropouts"]
+__all__ = ["discontinuities", "fill_dropouts", "followed_run"]
 
 
 def fill_dropouts(ranges: np.ndarray, delta: float, wrap: bool) -> np.ndarray:
@@ -64,3 +66,24 @@ def discontinuities(ranges: np.ndarray, delta: float, wrap: bool = True) -> list
         elif down[k]:
             out.append(((k + 1) % n, -1))
     return out
+
+
+def followed_run(ranges: np.ndarray, delta: float, wrap: bool = True) -> np.ndarray:
+    """Beam indices of the obstacle nearest the robot: the nearest beam and its neighbours
+    out to the first discontinuity (a jump over ``delta`` or an infinite range) on each side.
+
+    >>> followed_run(np.array([3.0, 1.2, 1.0, 1.1, np.inf, 2.0]), 0.4, wrap=False).tolist()
+    [2, 3, 1]
+    """
+    n = len(ranges)
+    k0 = int(np.argmin(ranges))
+    run = [k0]
+    for step in (1, -1):
+        k = k0
+        for _ in range(n - 1):
+            j = (k + step) % n if wrap else k + step
+            if not (0 <= j < n) or j == k0 or not math.isfinite(ranges[j]) or abs(ranges[j] - ranges[k]) > delta:
+                break
+            run.append(j)
+            k = j
+    return np.array(run)

@@ -11,7 +11,8 @@ move towards the O_i minimising the heuristic d(x, O_i) + d(O_i, q_goal) (aiming
 ``margin`` + R_robot beside it so the robot clears the corner). The chosen O_i are
 recorded as ``discontinuity`` events (the chosen O_i is kept, rounded the same way, unless
 another is better by ``epsilon``: the two corners of a wall's end have nearly equal
-heuristics). When the heuristic stops decreasing (it rises ``epsilon`` above its best value,
+heuristics; a holonomic robot keeps the corner it rounds after passing it, where it is no
+longer a jump). When the heuristic stops decreasing (it rises ``epsilon`` above its best value,
 or two metres go by without lowering it) the robot switches to *boundary following*, in the
 direction it was turning round the obstacle.
 
@@ -62,7 +63,7 @@ from arena.geometry import Pose
 
 from ._boundary import BoundaryFollower
 from ._nav import NavController
-from ._scan import discontinuities, fill_dropouts
+from ._scan import discontinuities, fill_dropouts, followed_run
 
 __all__ = ["TangentBug", "discontinuities"]
 
@@ -180,13 +181,24 @@ class TangentBug(NavController):
             self.improved_at = self.odometer
             self.chosen = None
             return self.toward_point(self.goal, pose) if d_goal < 1.0 else self.toward(g_head, pose)
-        if self.odometer > 0.3 and self._blocked(ranges, ang, pose.theta):
+        if self.odometer > 0.3 and self.kind != "holonomic" and self._blocked(ranges, ang, pose.theta):
             # §4.3.4: "once close enough [to the boundary] ... just switch to boundary following"
+            # (a holonomic robot does not move where it faces: its aim is checked below)
             return self._switch(pose, pts, finite, g_head, motion=pose.theta)
-        cands = []
-        for k, side in discontinuities(ranges, self.delta, self.wrap):
-            o = pts[k]
-            cands.append((math.dist((pose.x, pose.y), o) + math.dist(o, self.goal), k, side))
+        def heuristic(k: int, side: int) -> tuple[float, int, int]:   # d(x, O_i) + d(O_i, q_goal)
+            return math.dist((pose.x, pose.y), pts[k]) + math.dist(pts[k], self.goal), k, side
+        cands = [heuristic(k, side) for k, side in discontinuities(ranges, self.delta, self.wrap)]
+        if self.kind == "holonomic" and self.chosen is not None and finite.any() and not any(
+                c[2] == self.heading_side and math.dist(pts[c[1]], self.chosen) < 0.3 for c in cands):
+            # the corner being rounded stays the O_i once the robot is past it, where the face
+            # beyond it comes into view and it is no longer a jump in the range map (else the
+            # wall's other end wins, and a holonomic robot, moving along its aim at once, goes
+            # back and forth below a wall's end), while the way round it is open (seen from
+            # beside a face, the side it was rounded on can lead into that face)
+            near = np.where(finite, np.hypot(pts[:, 0] - self.chosen[0], pts[:, 1] - self.chosen[1]), np.inf)
+            k = int(np.argmin(near))
+            if near[k] < 0.1 and not self._blocked(ranges, ang, self._aim(ranges, ang, k, self.heading_side)):
+                cands.append(heuristic(k, self.heading_side))
         if not cands:
             # the goal direction is blocked by an obstacle with no visible end: follow it
             return self._switch(pose, pts, finite, g_head)
@@ -217,8 +229,7 @@ class TangentBug(NavController):
             return self._switch(pose, pts, finite, g_head)
         self.h_best = min(self.h_best, h)
         o = pts[k]
-        rho = max(ranges[k], 1e-6)
-        aim = ang[k] + side * math.asin(min(1.0, self.clear / rho))
+        aim = self._aim(ranges, ang, k, side)
         if self.chosen is None or math.dist(self.chosen, o) > 0.3:
             self.event("discontinuity", x=round(float(o[0]), 4), y=round(float(o[1]), 4),
                        heuristic=round(h, 4))
@@ -227,6 +238,10 @@ class TangentBug(NavController):
         if self.odometer > 0.3 and self._blocked(ranges, ang, aim):
             return self._switch(pose, pts, finite, g_head, motion=aim)
         return self.toward(aim, pose)
+
+    def _aim(self, ranges: np.ndarray, ang: np.ndarray, k: int, side: int) -> float:
+        """The heading that passes the range point of beam ``k`` at the clearance, on ``side``."""
+        return float(ang[k] + side * math.asin(min(1.0, self.clear / max(ranges[k], 1e-6))))
 
     def _blocked(self, ranges: np.ndarray, ang: np.ndarray, heading: float) -> bool:
         """Is the nearest boundary point within R + 0.1 of the robot and does moving along
@@ -319,23 +334,6 @@ class TangentBug(NavController):
         self.event("follow_closer", gap=_CLOSE_GAP, x=round(p[0], 4), y=round(p[1], 4))
         return None
 
-    def _followed_run(self, ranges: np.ndarray) -> np.ndarray:
-        """Beam indices of the followed obstacle: the nearest beam and its neighbours
-        out to the first discontinuity on each side."""
-        n = len(ranges)
-        k0 = int(np.argmin(ranges))
-        run = [k0]
-        for step in (1, -1):
-            k = k0
-            for _ in range(n - 1):
-                j = (k + step) % n if self.wrap else k + step
-                if not (0 <= j < n) or j == k0 or not math.isfinite(ranges[j]) or \
-                        abs(ranges[j] - ranges[k]) > self.delta:
-                    break
-                run.append(j)
-                k = j
-        return np.array(run)
-
     def _d_reach(self, pose: Pose, ranges: np.ndarray, ang: np.ndarray) -> tuple[float, tuple[float, float]]:
         """Least distance to the goal of a point the robot can reach in straight line
         within the range R (the book's d_reach over the visible region Λ), and that point."""
@@ -352,7 +350,7 @@ class TangentBug(NavController):
         self.arc += math.dist(p, self.last)
         self.last = p
         if finite.any():
-            run = self._followed_run(ranges)
+            run = followed_run(ranges, self.delta, self.wrap)
             self.d_followed = min(self.d_followed,
                                   float(np.min(np.hypot(pts[run, 0] - self.goal[0], pts[run, 1] - self.goal[1]))))
         d_reach, reach_point = self._d_reach(pose, ranges, ang)

@@ -150,6 +150,22 @@ def test_tangent_bug_goes_round_closer_before_it_calls_a_room_closed(family, see
     assert any(e["type"] == "follow_closer" for e in events)
 
 
+@pytest.mark.parametrize("family, seed", [("maze", 21), ("maze", 143), ("rooms", 77)])
+def test_a_holonomic_tangent_bug_rounds_a_wall_end_without_going_back(family, seed, tmp_path):
+    """Found by the robustness benchmark (mazes, Mecanum): below a wall's end the corner
+    being rounded stops being a jump in the range map once the face beyond it is in view,
+    the wall's other end won the heuristic, and a holonomic robot, moving along its aim at
+    once, went back and forth until its boundary-following starts piled up into a "cycle"
+    (gave_up). The corner rounded stays the O_i (§4.3.4) while the way round it is open
+    (rooms 77: seen from beside the wall's face, the side it was rounded on leads into
+    the face, and keeping it there made the robot chatter along the face instead)."""
+    world = F.make_world(family, seed)
+    assert F.reachable(world, 0.18 + 0.05)
+    r, events = drive(world, tmp_path, model(drive="mecanum", lidar=LIDAR), "tangent_bug:TangentBug")
+    assert r.status == "reached_goal", (r.status, r.reason)
+    assert not any(e["type"] in ("cycle", "fallback") for e in events)
+
+
 def _cup_world():
     """A cup opening towards the start, hit deep inside: every tangent point from the goal
     to it is farther from the goal than the hit point."""
