@@ -262,6 +262,7 @@ def test_wheel_angles_read_late_are_the_angles_read_every_step(seed, steps, kind
     for key in ("max_wheel_accel", "noise", "ideal"):
         drive_doc.pop(key, None)
     doc["robots"][0]["model"]["sensors"] = []
+    doc["robots"][0].pop("goal", None), doc["robots"][0].pop("goals", None)   # a goal reached at once stops it
     twists = np.random.default_rng(seed).uniform(-0.3, 0.3, (4, 2))
 
     def angles(read_every_step: bool) -> list[list[float]]:
