@@ -1,5 +1,7 @@
 """The compiled backend (numba, the ``fast`` extra): bucket-grid binning, the grid march,
-the fan sweep and the batched cast with its hit records.
+the fan sweep (with its scratch memory, made once per call), the batched casts (rays given
+one by one, or scans whose rays are built here from a beam table) with their hit records,
+and the range limits of range sensors' readings.
 
 One module on purpose, though long: the kernels call each other as compiled globals
 (numba resolves a jitted function's callees in its own module's namespace), and their
@@ -170,6 +172,29 @@ if HAVE_NUMBA:
         start, split, items = _nb_bin(seg, circ, gx0, gy0, cell, nx, ny, pad)
         return start, split, items, gx0, gy0, cell, nx, ny
 
+    @_jit
+    def _nb_slab(p, v, g0, g1, t0, t1):
+        """The ray parameters ``[t0, t1]`` clipped to the slab ``g0 <= p + t·v <= g1`` of one
+        axis (empty, ``t0 > t1``, for a ray parallel to the slab outside it)."""
+        if v != 0.0:
+            a = (g0 - p) / v
+            b = (g1 - p) / v
+            return max(t0, min(a, b)), min(t1, max(a, b))
+        if p < g0 or p > g1:
+            return np.inf, -np.inf
+        return t0, t1
+
+    @_jit
+    def _nb_axis_step(p, v, g0, i, h):
+        """One axis of the grid march (Amanatides & Woo) from cell ``i``: the cell step (+1,
+        -1 or 0), the ray parameter of the first cell boundary crossed and that between two
+        boundaries (``inf`` for a ray parallel to the axis' boundaries)."""
+        if v > 0.0:
+            return 1, (g0 + (i + 1) * h - p) / v, h / v
+        if v < 0.0:
+            return -1, (g0 + i * h - p) / v, -h / v
+        return 0, np.inf, np.inf
+
     def _make_march(fam0: int, dyn: bool):
         """The grid march for one family pair, specialised at compile time (``fam0`` and
         ``dyn`` are constants of the compiled code: the static march has no exclusion test)."""
@@ -189,22 +214,8 @@ if HAVE_NUMBA:
             fam1 = fam0 + 1
             for r in range(ox.shape[0]):
                 px, py, vx, vy, tm = ox[r], oy[r], dx[r], dy[r], tmax[r]
-                t0 = 0.0
-                t1 = tm
-                if vx != 0.0:
-                    a = (gx0 - px) / vx
-                    b = (gx1 - px) / vx
-                    t0 = max(t0, min(a, b))
-                    t1 = min(t1, max(a, b))
-                elif px < gx0 or px > gx1:
-                    continue
-                if vy != 0.0:
-                    a = (gy0 - py) / vy
-                    b = (gy1 - py) / vy
-                    t0 = max(t0, min(a, b))
-                    t1 = min(t1, max(a, b))
-                elif py < gy0 or py > gy1:
-                    continue
+                t0, t1 = _nb_slab(px, vx, gx0, gx1, 0.0, tm)     # the part of the ray inside the grid
+                t0, t1 = _nb_slab(py, vy, gy0, gy1, t0, t1)
                 if t0 > t1:
                     continue
                 best = out_t[r]
@@ -215,30 +226,8 @@ if HAVE_NUMBA:
                 sy = py + t0 * vy
                 ix = min(nx - 1, max(0, int(math.floor((sx - gx0) / h))))
                 iy = min(ny - 1, max(0, int(math.floor((sy - gy0) / h))))
-                if vx > 0.0:
-                    stx = 1
-                    tnx = (gx0 + (ix + 1) * h - px) / vx
-                    tdx = h / vx
-                elif vx < 0.0:
-                    stx = -1
-                    tnx = (gx0 + ix * h - px) / vx
-                    tdx = -h / vx
-                else:
-                    stx = 0
-                    tnx = np.inf
-                    tdx = np.inf
-                if vy > 0.0:
-                    sty = 1
-                    tny = (gy0 + (iy + 1) * h - py) / vy
-                    tdy = h / vy
-                elif vy < 0.0:
-                    sty = -1
-                    tny = (gy0 + iy * h - py) / vy
-                    tdy = -h / vy
-                else:
-                    sty = 0
-                    tny = np.inf
-                    tdy = np.inf
+                stx, tnx, tdx = _nb_axis_step(px, vx, gx0, ix, h)
+                sty, tny, tdy = _nb_axis_step(py, vy, gy0, iy, h)
                 while True:
                     cell = iy * nx + ix
                     for k in range(start[cell], split[cell]):
@@ -360,6 +349,7 @@ if HAVE_NUMBA:
         need = nk
         for iy in range(iy0, iy1 + 1):
             need += start[iy * nx + ix1 + 1] - start[iy * nx + ix0]
+        need = min(need, nk + seen.shape[0])      # each primitive once
         if need > keys.shape[0]:
             grown = np.empty(max(need, 2 * keys.shape[0]), dtype=np.int64)
             grown[:nk] = keys[:nk]
@@ -382,16 +372,37 @@ if HAVE_NUMBA:
         return keys, nk
 
     @_jit
+    def _nb_fan_work(rays, prims, static, moving):
+        """Scratch memory for :func:`_nb_fan` sweeps of up to ``rays`` rays with up to
+        ``prims`` candidates among ``static`` static and ``moving`` moving primitives, made
+        once per kernel call: the rays' directions and order, the candidates' keys and
+        marks (all clear), arcs, distances and order."""
+        return (np.empty(rays), np.empty(rays, dtype=np.int64), np.empty(rays), np.empty(rays, dtype=np.int64),
+                np.empty(prims, dtype=np.int64), np.zeros(static, dtype=np.bool_), np.zeros(moving, dtype=np.bool_),
+                np.empty(prims), np.empty(prims), np.empty(prims), np.empty(prims), np.empty(prims, dtype=np.bool_),
+                np.empty(prims, dtype=np.int64))
+
+    @_jit
+    def _nb_fan_work_for(rays, seg, circ, dseg, dcirc):
+        """:func:`_nb_fan_work` for sweeps of up to ``rays`` rays in these primitives (none: no sweep)."""
+        if rays == 0:
+            return _nb_fan_work(0, 0, 0, 0)
+        static = seg.shape[0] + circ.shape[0]
+        moving = dseg.shape[0] + dcirc.shape[0]
+        return _nb_fan_work(rays, static + moving, static, moving)
+
+    @_jit
     def _nb_fan(px, py, dx, dy, tmax, excl, seg, circ, start, split, items, gx0, gy0, h, nx, ny,
                 dseg, dseg_kind, dseg_id, dcirc, dcirc_kind, dcirc_id, indexed, dstart, dsplit, ditems,
-                dgx0, dgy0, dh, dnx, dny, reach_max, out_t, out_p, out_i):
+                dgx0, dgy0, dh, dnx, dny, reach_max, out_t, out_p, out_i, work):
         """Nearest hits of rays from one origin (a lidar scan), the same as marching each
         ray but sweeping the primitives instead: every primitive within the longest ray's
         reach is turned into the arc of directions that can meet it (padded, so rounding
         never drops a ray the test would accept) and tested only against the rays in its
         arc, nearest primitives first, skipping rays that already hit something nearer.
         Returns False (and does nothing) when more than ``reach_max`` primitives per ray are
-        in reach: marching the rays is then the cheaper way."""
+        in reach: marching the rays is then the cheaper way. ``work`` is the scratch memory
+        of :func:`_nb_fan_work` (its marks cleared again on return)."""
         n = dx.shape[0]
         tm_all = 0.0
         for r in range(n):
@@ -405,8 +416,7 @@ if HAVE_NUMBA:
         if reach > reach_max * n:
             return False
         # rays by direction (pseudo-angle; a direction that is not a number meets nothing)
-        ang = np.empty(n)
-        ray = np.empty(n, dtype=np.int64)
+        ang, ray = work[0], work[1]
         m = 0
         for r in range(n):
             a = _nb_pseudo_angle(dx[r], dy[r])
@@ -415,14 +425,13 @@ if HAVE_NUMBA:
                 ray[m] = r
                 m += 1
         # a scan's beams come in order around the circle: then a rotation sorts them
+        sang, sray = work[2][:m], work[3][:m]
         drops = 0
         first = 0
         for q in range(1, m):
             if ang[q] < ang[q - 1]:
                 drops += 1
                 first = q
-        sang = np.empty(m)
-        sray = np.empty(m, dtype=np.int64)
         if drops == 0 or (drops == 1 and ang[m - 1] <= ang[0]):
             for q in range(m):    # the rotation starting at `first`
                 src = q + first if q + first < m else q + first - m
@@ -434,12 +443,11 @@ if HAVE_NUMBA:
                 sang[q] = ang[order[q]]
                 sray[q] = ray[order[q]]
         # candidates: the cells within reach of both grids (or every moving primitive)
-        keys = np.empty(64, dtype=np.int64)
-        keys, nk = _nb_gather(keys, 0, px, py, tm_all, start, split, items, gx0, gy0, h, nx, ny, 0,
-                              np.zeros(seg.shape[0] + circ.shape[0], dtype=np.bool_))
+        seen, dseen = work[5], work[6]
+        keys, nk = _nb_gather(work[4], 0, px, py, tm_all, start, split, items, gx0, gy0, h, nx, ny, 0, seen)
         if indexed:
             keys, nk = _nb_gather(keys, nk, px, py, tm_all, dstart, dsplit, ditems, dgx0, dgy0, dh, dnx, dny, 2,
-                                  np.zeros(dseg.shape[0] + dcirc.shape[0], dtype=np.bool_))
+                                  dseen)
         else:
             extra = dseg.shape[0] + dcirc.shape[0]
             if nk + extra > keys.shape[0]:
@@ -453,15 +461,21 @@ if HAVE_NUMBA:
                 keys[nk] = j * 4 + 3
                 nk += 1
         nc = nk
-        dmin = np.empty(nc)
-        lo = np.empty(nc)
-        hi = np.empty(nc)
-        pads = np.empty(nc)
-        full = np.zeros(nc, dtype=np.bool_)
-        live = np.zeros(nc, dtype=np.bool_)
+        if nc > work[7].shape[0]:     # more candidates than the scratch holds (every moving primitive)
+            work = _nb_fan_work(n, nc, 0, 0)
+        dmin, lo, hi, pads, full, cands = work[7], work[8], work[9], work[10], work[11], work[12]
+        nlive = 0
         for k in range(nc):
             fam = keys[k] & 3
             j = keys[k] >> 2
+            if fam == 0:              # clear the marks of the gathering for the next scan
+                seen[j] = False
+            elif fam == 1:
+                seen[seen.shape[0] - 1 - j] = False
+            elif fam == 2:
+                dseen[j] = False
+            else:
+                dseen[dseen.shape[0] - 1 - j] = False
             if fam == 0 or fam == 2:
                 if fam == 0:
                     x0, y0, x1, y1 = seg[j, 0], seg[j, 1], seg[j, 2], seg[j, 3]
@@ -509,9 +523,9 @@ if HAVE_NUMBA:
                     hi[k] = a0 + da + 2e-6
             dmin[k] = d
             pads[k] = 1e-9 * cs
-            live[k] = True
-        cands = np.flatnonzero(live)
-        cands = _nb_by_value(cands, dmin)
+            cands[nlive] = k
+            nlive += 1
+        cands = _nb_by_value(cands[:nlive], dmin)
         for k in cands:
             fam = keys[k] & 3
             j = keys[k] >> 2
@@ -564,14 +578,15 @@ if HAVE_NUMBA:
     def _nb_cast_one(ox, oy, dx, dy, tmax, excl, fan,
                      seg, circ, start, split, items, gx0, gy0, h, nx, ny,
                      dseg, dseg_kind, dseg_id, dcirc, dcirc_kind, dcirc_id,
-                     indexed, dstart, dsplit, ditems, dgx0, dgy0, dh, dnx, dny, reach_max, out_t, out_p, out_i):
+                     indexed, dstart, dsplit, ditems, dgx0, dgy0, dh, dnx, dny, reach_max, out_t, out_p, out_i, work):
         """Nearest hits of one cast (unit directions ``(dx, dy)``), into ``out_*`` (set to
         ``inf, -1, -1`` by the caller): swept from its one origin when ``fan`` and few
-        primitives are in reach, else marched ray by ray."""
+        primitives are in reach, else marched ray by ray (``work``: :func:`_nb_fan_work`'s
+        scratch for the sweep)."""
         # one origin and few primitives in reach: sweep them (the same hits as marching)
         if fan and _nb_fan(ox[0], oy[0], dx, dy, tmax, excl, seg, circ, start, split, items, gx0, gy0, h, nx, ny,
                            dseg, dseg_kind, dseg_id, dcirc, dcirc_kind, dcirc_id, indexed, dstart, dsplit, ditems,
-                           dgx0, dgy0, dh, dnx, dny, reach_max, out_t, out_p, out_i):
+                           dgx0, dgy0, dh, dnx, dny, reach_max, out_t, out_p, out_i, work):
             return
         # the static map: march its bucket grid
         if nx > 0:
@@ -680,13 +695,18 @@ if HAVE_NUMBA:
         out_t[:] = np.inf
         out_p[:] = -1
         out_i[:] = -1
+        longest = 0
+        for sc in range(fans.shape[0]):
+            if fans[sc]:
+                longest = max(longest, bounds[sc + 1] - bounds[sc])
+        work = _nb_fan_work_for(longest, seg, circ, dseg, dcirc)
         for sc in range(fans.shape[0]):
             a, b = bounds[sc], bounds[sc + 1]
             _nb_cast_one(ox[a:b], oy[a:b], dx[a:b], dy[a:b], tmax[a:b], excl[a:b], fans[sc],
                          seg, circ, start, split, items, gx0, gy0, h, nx, ny,
                          dseg, dseg_kind, dseg_id, dcirc, dcirc_kind, dcirc_id,
                          indexed, dstart, dsplit, ditems, dgx0, dgy0, dh, dnx, dny, reach_max,
-                         out_t[a:b], out_p[a:b], out_i[a:b])
+                         out_t[a:b], out_p[a:b], out_i[a:b], work)
         _nb_hit_detail(ox, oy, dx, dy, out_t, out_p, out_i, seg, circ, dseg, dseg_kind, dseg_id,
                        dcirc, dcirc_kind, dcirc_id, out_pt, out_n, out_kind, out_id)
 
@@ -721,6 +741,7 @@ if HAVE_NUMBA:
         keep = out_p.shape[0] > 0
         bp = np.empty(rays, dtype=np.int64)     # this scan's families and indices (out_p, out_i when kept)
         bi = np.empty(rays, dtype=np.int64)
+        work = _nb_fan_work_for(rays if swept else 0, seg, circ, dseg, dcirc)
         out_t[:] = np.inf
         for k in range(count):
             a = k * rays
@@ -754,7 +775,7 @@ if HAVE_NUMBA:
                          seg, circ, start, split, items, gx0, gy0, h, nx, ny,
                          dseg, dseg_kind, dseg_id, dcirc, dcirc_kind, dcirc_id,
                          indexed, dstart, dsplit, ditems, dgx0, dgy0, dh, dnx, dny, reach_max,
-                         out_t[a:b], bp, bi)
+                         out_t[a:b], bp, bi, work)
             if keep:
                 out_p[a:b] = bp
                 out_i[a:b] = bi
