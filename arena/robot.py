@@ -99,6 +99,7 @@ class Robot:
             for sensor, rng in zip(model.sensors, sensor_rngs)
         ]
         self._controller: Controller | None = None
+        self._spare_obs: Any = None   # an observation nobody kept, reused for the next call
         self._controller_period = 1
         # outcome bookkeeping
         self._status = "running"

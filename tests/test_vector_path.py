@@ -417,3 +417,33 @@ def test_a_pose_that_diverges_ends_its_robot_alike_on_both_paths():
         out.append((json.dumps(result.to_dict(wall_time=False), sort_keys=True, default=repr),
                     [r.trajectory.tobytes() for r in result.robots.values()]))
     assert out[0] == out[1]
+
+
+class SometimesKeeper(Controller):
+    """Keeps every third observation; reads the time of each."""
+
+    def __init__(self) -> None:
+        self.kept: list[tuple[float, Any]] = []
+        self.calls = 0
+
+    def step(self, obs):
+        self.calls += 1
+        if self.calls % 3 == 0:
+            self.kept.append((obs.t, obs))
+        return Twist(0.2, 0.1 * (self.calls % 2))
+
+
+@pytest.mark.parametrize("batch", [False, True])
+def test_an_observation_kept_now_and_then_is_never_reused(batch):
+    # one nobody kept is reused for the next call; one kept stays the moment it was made
+    doc = swarm(3, 8, ["differential"])
+    for robot in doc["robots"]:
+        robot.pop("goal", None), robot.pop("goals", None)
+    sim = Simulation(scenario_from_dict(doc), batch=batch)
+    keepers = [sim.attach_controller(robot, SometimesKeeper()) for robot in sim.robots]
+    for _ in range(30):
+        sim.step()
+    for keeper in keepers:
+        assert len(keeper.kept) >= 5
+        assert all(obs.t == t for t, obs in keeper.kept)
+        assert len({id(obs) for _, obs in keeper.kept}) == len(keeper.kept)

@@ -110,7 +110,13 @@ class Control:
         # controller reads them, during the call, when they are what they were at its start.
         # One that outlives the call (kept by the controller: more references than this
         # frame's and getrefcount's own) is completed before the command changes the drive.
-        obs = Observation.lazy(self.t, robot._goal, robot.name, robot.sensors, robot.drive)
+        # One nobody kept is the robot's spare, made the next observation (the same as a new one).
+        obs = robot._spare_obs
+        if obs is None:
+            obs = Observation.lazy(self.t, robot._goal, robot.name, robot.sensors, robot.drive)
+        else:
+            robot._spare_obs = None
+            obs.t, obs.goal, obs._readings, obs._drive, obs._sensors = self.t, robot._goal, None, None, robot.sensors
         try:
             try:
                 if self.wall_limit is None:
@@ -121,6 +127,8 @@ class Control:
             finally:
                 if _refcount(obs) > 2:
                     obs.freeze()
+                else:
+                    robot._spare_obs = obs
             if command is not robot.last_command or robot.drive._park is None or not robot.drive.holds(command):
                 self._command(robot, command)   # (else: parked, given its last command again: nothing changes)
         except KeyboardInterrupt:

@@ -93,7 +93,6 @@ class Swarm:
         # the sensors in robot order, their periods, and which to call in each sampling pattern
         self._sensors = [(robot, sensor) for robot in robots for sensor in robot.sensors]
         self._periods = sorted({s.period_steps for _, s in self._sensors})
-        self._hooked = any(s._after_physics_hook for _, s in self._sensors)
         self._plans: dict[tuple[bool, ...], list[tuple[Any, Any, bool]]] = {}
 
     def changed(self, index: int) -> None:
