@@ -64,6 +64,7 @@ class RayCaster:
                     float(np.abs(self._circ_hi).max()) if len(self.circles) else 0.0, 1.0)
         self._pad = 1e-9 * scale
         self._bodies: tuple[tuple, Bodies] | None = None
+        self._static_args: tuple | None = None
         # the static grid: about one primitive per cell (circles in it as well as segments)
         self._grid = (_build_grid(self.segments, self.circles, len(self.segments) + len(self.circles), cell)
                       if backend == "numba" else None)
@@ -217,11 +218,14 @@ class RayCaster:
 
     def _geometry(self, dyn: Dynamic) -> tuple:
         """The static map's and ``dyn``'s arrays and grids, as the compiled kernels take them."""
-        g = self._grid
+        static = self._static_args
+        if static is None:   # the static map's part, fixed for the caster
+            g = self._grid
+            static = self._static_args = (self.segments, self.circles, g.start, g.split, g.items, g.gx0, g.gy0,
+                                          g.h, g.nx, g.ny)
         dg = dyn.grid if dyn.grid is not None else _NO_GRID
-        return (self.segments, self.circles, g.start, g.split, g.items, g.gx0, g.gy0, g.h, g.nx, g.ny,
-                dyn.seg, dyn.seg_kind, dyn.seg_id, dyn.circ, dyn.circ_kind, dyn.circ_id,
-                dyn.grid is not None, dg.start, dg.split, dg.items, dg.gx0, dg.gy0, dg.h, dg.nx, dg.ny)
+        return static + (dyn.seg, dyn.seg_kind, dyn.seg_id, dyn.circ, dyn.circ_kind, dyn.circ_id,
+                         dyn.grid is not None, dg.start, dg.split, dg.items, dg.gx0, dg.gy0, dg.h, dg.nx, dg.ny)
 
     def _run(self, ox, oy, d, tmax, excl, bounds, fans, dyn: Dynamic, reach_max: float) -> RayHits:
         n = len(d)

@@ -384,12 +384,14 @@ if HAVE_NUMBA:
 
     @_jit
     def _nb_fan_work_for(rays, seg, circ, dseg, dcirc):
-        """:func:`_nb_fan_work` for sweeps of up to ``rays`` rays in these primitives (none: no sweep)."""
+        """:func:`_nb_fan_work` for sweeps of up to ``rays`` rays in these primitives (none: no
+        sweep), with room for 256 candidates (a sweep with more makes its own; a world of
+        many obstacles does not allocate for all of them at every call)."""
         if rays == 0:
             return _nb_fan_work(0, 0, 0, 0)
         static = seg.shape[0] + circ.shape[0]
         moving = dseg.shape[0] + dcirc.shape[0]
-        return _nb_fan_work(rays, static + moving, static, moving)
+        return _nb_fan_work(rays, min(static + moving, 256), static, moving)
 
     @_jit
     def _nb_fan(px, py, dx, dy, tmax, excl, seg, circ, start, split, items, gx0, gy0, h, nx, ny,
