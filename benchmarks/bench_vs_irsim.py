@@ -6,8 +6,11 @@ part, each driving straight along its lane at 0.3 m/s towards its goal on the ri
 (IR-SIM: the ``dash`` behaviour; arena: a constant twist), past boxes that stand between
 the lanes, so both simulators move the same bodies the same way, collision-free. Cases:
 
-* 1 robot; 1 robot with a lidar; 10 robots with lidars; 100 robots without sensors.
-  The lidar is 360 beams, 10 m, sampled at 10 Hz in both.
+* 1 robot; 1 robot with a lidar; 10 robots with lidars; 100 robots without sensors, with
+  arena's controllers called every 0.01 s step (``100``) and at IR-SIM's control rate of
+  10 Hz (``100@10Hz``: IR-SIM runs its behaviour once per 0.1 s step, so this case makes
+  as many controller calls as IR-SIM does). The lidar is 360 beams, 10 m, sampled at 10 Hz
+  in both.
 
 arena steps at its default dt = 0.01 (rigid-body physics, pymunk); IR-SIM at its default
 step_time = 0.1 (kinematic steps, ``collision_mode: stop``), with the lidar sampled every
@@ -19,9 +22,10 @@ neighbours, so a change in the machine's load hits both sides of a pair. Each me
 runs whole 20-s episodes from the start poses (arena: a fresh load, untimed; IR-SIM:
 ``env.reset()``) until at least 2 s of wall time (``--quick``: 0.3 s) have been timed.
 
-Targets (issue 16): 100 robots >= 5x IR-SIM's RTF; 10 lidar robots >= 30x.
+Targets (issue 16): 100 robots >= 5x IR-SIM's RTF (shown for both control rates); 10 lidar
+robots >= 30x.
 
-Usage: ``.venv/bin/python benchmarks/bench_vs_irsim.py [--repeats 3] [--quick] [--cases 1,1L,10L,100]``
+Usage: ``.venv/bin/python benchmarks/bench_vs_irsim.py [--repeats 3] [--quick] [--cases 1,1L,10L,100,100@10Hz]``
 """
 
 from __future__ import annotations
@@ -52,9 +56,11 @@ WALL = 0.5
 RADIUS, SPEED = 0.2, 0.3
 BEAMS, RANGE = 360, 10.0
 IRSIM_VERSION = "2.12.*"
-CASES = {"1": (1, False), "1L": (1, True), "10L": (10, True), "100": (100, False)}
+#: case -> (robots, lidar, arena's controller rate [Hz]; None: every step)
+CASES = {"1": (1, False, None), "1L": (1, True, None), "10L": (10, True, None), "100": (100, False, None),
+         "100@10Hz": (100, False, 10.0)}
 EPISODE = 20.0    # simulated seconds per episode: the robots stay in their lanes (6 m of 36 m)
-TARGETS = {"100": 5.0, "10L": 30.0}
+TARGETS = {"100": 5.0, "100@10Hz": 5.0, "10L": 30.0}
 
 
 ROWS = 10          # robot lanes across the world (y); boxes stand between them
@@ -89,24 +95,27 @@ def robot_starts(n: int) -> list[tuple[float, float, float, float, float]]:
 
 
 # arena --------------------------------------------------------------------------------------------
-def arena_scenario(n: int, lidar: bool) -> dict[str, Any]:
+def arena_scenario(n: int, lidar: bool, rate: float | None = None) -> dict[str, Any]:
     sensors = [{"name": "lidar", "type": "lidar", "beams": BEAMS, "range": [0.05, RANGE], "rate": 10}] if lidar else []
     model = {"shape": {"type": "circle", "radius": RADIUS}, "mass": 1.0,
              "drive": {"type": "differential", "wheel_radius": 0.05, "axle_half_length": 0.15},
              "sensors": sensors}
+    controller: dict[str, Any] = {"class": "controllers.basic_motion:Constant", "params": {"v": SPEED}}
+    if rate is not None:
+        controller["rate"] = rate
     return {"name": f"vs-irsim-{n}{'L' if lidar else ''}", "dt": 0.01, "max_time": 1e9, "seed": 1,
             "world": {"size": [SIZE, SIZE], "obstacles": [{"type": "rect", "center": [x, y], "size": [w, h]}
                                                           for x, y, w, h in boxes()]},
             "robots": [{"name": f"r{i}", "pose": [x, y, math.degrees(th)], "model": model,
-                        "controller": {"class": "controllers.basic_motion:Constant", "params": {"v": SPEED}}}
+                        "controller": controller}
                        for i, (x, y, th, _, _) in enumerate(robot_starts(n))]}
 
 
 class ArenaCase:
     """arena on one case: episodes of ``EPISODE`` simulated seconds from the start poses."""
 
-    def __init__(self, n: int, lidar: bool) -> None:
-        self.text = yaml.safe_dump(arena_scenario(n, lidar))
+    def __init__(self, n: int, lidar: bool, rate: float | None = None) -> None:
+        self.text = yaml.safe_dump(arena_scenario(n, lidar, rate))
         arena.load_text(self.text).step()   # warm-up: imports, compiled kernels
 
     def rtf(self, min_wall: float) -> float:
@@ -203,15 +212,16 @@ def ensure_irsim() -> Path:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=3, help="arena/IR-SIM pairs per case")
-    ap.add_argument("--cases", default="1,1L,10L,100", help="comma-separated cases (L: with lidar)")
+    ap.add_argument("--cases", default="1,1L,10L,100,100@10Hz",
+                    help="comma-separated cases (L: with lidar; @10Hz: arena's controllers at 10 Hz)")
     ap.add_argument("--quick", action="store_true", help="short measurements (noisy)")
     args = ap.parse_args()
     rows = []
     with tempfile.TemporaryDirectory() as tmpdir:
         tmp = Path(tmpdir)
         for key in args.cases.split(","):
-            n, lidar = CASES[key]
-            ours, theirs = ArenaCase(n, lidar), IrsimCase(tmp, n, lidar)
+            n, lidar, rate = CASES[key]
+            ours, theirs = ArenaCase(n, lidar, rate), IrsimCase(tmp, n, lidar)
             wall = 0.3 if args.quick else 2.0
             pairs = []
             for k in range(args.repeats):
