@@ -322,6 +322,9 @@ def _import_target(ref: str, base_dir: Path) -> Any:
             raise ControllerError("controller class must be 'module:Class', 'path/file.py:Class' or a shipped "
                                   f"controller's name (bug2), got {ref!r}")
     mod_name, _, attr = ref.rpartition(":")
+    if not mod_name.strip() or not attr.isidentifier():
+        raise ControllerError("controller class must be 'module:Class', 'path/file.py:Class' or a shipped "
+                              f"controller's name (bug2), got {ref!r}")
     if mod_name.endswith(".py") or "/" in mod_name:
         path = Path(mod_name)
         if not path.is_absolute():
@@ -343,7 +346,7 @@ def _import_target(ref: str, base_dir: Path) -> Any:
     else:
         try:
             module = importlib.import_module(_module_name(mod_name))
-        except ImportError as exc:
+        except (ImportError, ValueError, TypeError) as exc:   # "" and ".x" are not importable names
             raise ControllerError(f"cannot import controller module {mod_name!r}: {exc}") from exc
     try:
         return getattr(module, attr)

@@ -326,7 +326,11 @@ def test_bad_set_override(write_yaml, override, key, expected):
     ("ctl/missing.py:Bot", "controller file not found"),
     ("ctl/broken.py:Bot", "importing"),
     ("ctl/notctl.py:Thing", "not an arena.Controller subclass"),
-], ids=["module", "attribute", "no-colon", "file", "syntax-error", "not-a-controller"])
+    (":0", "must be 'module:Class'"),                  # found by a random --set: was a ValueError
+    ("controllers.basic_motion:", "must be 'module:Class'"),
+    (".relative:Bot", "cannot import controller module '.relative'"),
+], ids=["module", "attribute", "no-colon", "file", "syntax-error", "not-a-controller", "no-module", "no-class",
+        "relative"])
 def test_controller_that_cannot_be_imported(write_yaml, ref, expected):
     write_yaml("ctl/broken.py", "def oops(:\n")
     write_yaml("ctl/notctl.py", "class Thing:\n    pass\n")
