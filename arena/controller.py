@@ -318,11 +318,8 @@ def _import_target(ref: str, base_dir: Path) -> Any:
                 raise ControllerError(
                     f"no shipped controller {short!r}" + (f" (did you mean {hint[0]!r}?)" if hint else "")
                     + f"; the shipped ones: {', '.join(names)}; your own: 'file.py:Class' or 'module:Class'")
-        else:
-            raise ControllerError("controller class must be 'module:Class', 'path/file.py:Class' or a shipped "
-                                  f"controller's name (bug2), got {ref!r}")
     mod_name, _, attr = ref.rpartition(":")
-    if not mod_name.strip() or not attr.isidentifier():
+    if not mod_name.strip() or not attr.isidentifier():   # no colon, no module or no class name
         raise ControllerError("controller class must be 'module:Class', 'path/file.py:Class' or a shipped "
                               f"controller's name (bug2), got {ref!r}")
     if mod_name.endswith(".py") or "/" in mod_name:
