@@ -39,6 +39,22 @@ except (ImportError, AttributeError):  # pragma: no cover - another pymunk layou
     _cp = None
 
 
+class _SwarmField:
+    """A robot attribute its swarm keeps in arrays: read from ``_<name>`` (the hot loops read
+    that directly), and setting it tells the swarm, if any, that the robot changed."""
+
+    def __init__(self, name: str, doc: str) -> None:
+        self.slot, self.__doc__ = f"_{name}", doc
+
+    def __get__(self, robot: Any, owner: type | None = None) -> Any:
+        return self if robot is None else getattr(robot, self.slot)
+
+    def __set__(self, robot: Any, value: Any) -> None:
+        setattr(robot, self.slot, value)
+        if robot._swarm is not None:
+            robot._swarm.changed(robot.index)
+
+
 class Robot:
     """One robot in a :class:`~arena.world.World`, built from its :class:`~arena.config.robot.RobotSpec`."""
 
@@ -198,50 +214,12 @@ class Robot:
         self.drive.stop()
         self.apply_twist(0.0, 0.0, 0.0)
 
-    # what a swarm (arena.sim.swarm) keeps in arrays: set through these properties, which tell it
-    @property
-    def status(self) -> str:
-        """``"running"`` or how the robot's run ended (:data:`arena.controller.STATUSES`)."""
-        return self._status
-
-    @status.setter
-    def status(self, value: str) -> None:
-        self._status = value
-        if self._swarm is not None:
-            self._swarm.changed(self.index)
-
-    @property
-    def goal(self) -> tuple[float, float] | None:
-        """The current goal ``(x, y)`` (None: none, or all reached)."""
-        return self._goal
-
-    @goal.setter
-    def goal(self, value: tuple[float, float] | None) -> None:
-        self._goal = value
-        if self._swarm is not None:
-            self._swarm.changed(self.index)
-
-    @property
-    def controller(self) -> Controller | None:
-        """The controller called at its rate (None: none; an agent or teleop drives it)."""
-        return self._controller
-
-    @controller.setter
-    def controller(self, value: Controller | None) -> None:
-        self._controller = value
-        if self._swarm is not None:
-            self._swarm.changed(self.index)
-
-    @property
-    def controller_period(self) -> int:
-        """Steps between the controller's calls (it is called when ``steps % period == 0``)."""
-        return self._controller_period
-
-    @controller_period.setter
-    def controller_period(self, value: int) -> None:
-        self._controller_period = value
-        if self._swarm is not None:
-            self._swarm.changed(self.index)
+    # what a swarm (arena.sim.swarm) keeps in arrays: set through these, which tell it
+    status = _SwarmField("status", '``"running"`` or how the robot\'s run ended (:data:`arena.controller.STATUSES`).')
+    goal = _SwarmField("goal", "The current goal ``(x, y)`` (None: none, or all reached).")
+    controller = _SwarmField("controller", "The controller called at its rate (None: none; an agent or teleop drives it).")
+    controller_period = _SwarmField("controller_period",
+                                    "Steps between the controller's calls (it is called when ``steps % period == 0``).")
 
     @property
     def path_length(self) -> float:
