@@ -72,6 +72,11 @@ __all__ = ["TangentBug", "discontinuities"]
 _CLOSE_GAP = 0.03
 
 
+def _round_from(p: tuple[float, float], d_goal: float) -> dict[str, Any]:
+    """Bug 1's round of the whole boundary (the fallback), begun at ``p``, ``d_goal`` from the goal."""
+    return {"phase": "round", "best": p, "best_d": d_goal, "min": math.inf}
+
+
 class TangentBug(NavController):
     """Tangent bug (McGough §4.3.4) with a lidar of finite range R.
 
@@ -188,30 +193,29 @@ class TangentBug(NavController):
         def heuristic(k: int, side: int) -> tuple[float, int, int]:   # d(x, O_i) + d(O_i, q_goal)
             return math.dist((pose.x, pose.y), pts[k]) + math.dist(pts[k], self.goal), k, side
         cands = [heuristic(k, side) for k, side in discontinuities(ranges, self.delta, self.wrap)]
-        if self.kind == "holonomic" and self.chosen is not None and finite.any() and not any(
-                c[2] == self.heading_side and math.dist(pts[c[1]], self.chosen) < 0.3 for c in cands):
-            # the corner being rounded stays the O_i once the robot is past it, where the face
-            # beyond it comes into view and it is no longer a jump in the range map (else the
-            # wall's other end wins, and a holonomic robot, moving along its aim at once, goes
-            # back and forth below a wall's end), while the way round it is open (seen from
-            # beside a face, the side it was rounded on can lead into that face)
-            near = np.where(finite, np.hypot(pts[:, 0] - self.chosen[0], pts[:, 1] - self.chosen[1]), np.inf)
-            k = int(np.argmin(near))
-            if near[k] < 0.1 and not self._blocked(ranges, ang, self._aim(ranges, ang, k, self.heading_side)):
-                cands.append(heuristic(k, self.heading_side))
+        same = None   # the O_i we head for, seen again: the candidate nearest it, rounded the same way
+        if self.chosen is not None:
+            if kept := [c for c in cands if c[2] == self.heading_side]:
+                same = min(kept, key=lambda c: math.dist(pts[c[1]], self.chosen))
+                if math.dist(pts[same[1]], self.chosen) >= 0.3:
+                    same = None
+            if same is None and self.kind == "holonomic" and finite.any():
+                # the corner rounded stays the O_i past it, where the face beyond comes into view
+                # and it is no jump any more (else the wall's other end wins: a holonomic robot
+                # goes back and forth below a wall's end), while the way round it is open
+                near = np.where(finite, np.hypot(pts[:, 0] - self.chosen[0], pts[:, 1] - self.chosen[1]), np.inf)
+                k = int(np.argmin(near))
+                if near[k] < 0.1 and not self._blocked(ranges, ang, self._aim(ranges, ang, k, self.heading_side)):
+                    same = heuristic(k, self.heading_side)
+                    cands.append(same)
         if not cands:
             # the goal direction is blocked by an obstacle with no visible end: follow it
             return self._switch(pose, pts, finite, g_head)
         best = min(cands)
-        if self.chosen is not None:
-            # hysteresis: keep the O_i we head for (the candidate nearest it: the same corner
-            # seen again) unless another is clearly better; two corners of one wall end can
-            # have nearly equal heuristics, and flipping between them stalls the robot
-            kept = [c for c in cands if c[2] == self.heading_side]    # rounding it the same way
-            if kept:
-                same = min(kept, key=lambda c: math.dist(pts[c[1]], self.chosen))
-                if math.dist(pts[same[1]], self.chosen) < 0.3 and same[0] < best[0] + self.epsilon:
-                    best = same
+        if same is not None and same[0] < best[0] + self.epsilon:
+            # hysteresis: two corners of one wall end can have nearly equal heuristics, and
+            # flipping between them stalls the robot
+            best = same
         h, k, side = best
         if h > self.h_best + self.epsilon:
             # the heuristic rises: switch once it has kept rising over a short stretch
@@ -284,7 +288,7 @@ class TangentBug(NavController):
         elif len(before) == 2:
             # both ways round led back here: go round the whole boundary, as Bug 1 does, and
             # leave where it comes closest to the goal (or prove the goal unreachable there)
-            self.exhaustive = {"phase": "round", "best": p, "best_d": self.goal_distance(pose), "min": math.inf}
+            self.exhaustive = _round_from(p, self.goal_distance(pose))
             self.event("fallback", rule="bug1", x=round(p[0], 4), y=round(p[1], 4))
         self.follow_starts.append((p, self.odometer, self.side))
         self.mode = "boundary_following"
@@ -311,7 +315,7 @@ class TangentBug(NavController):
             done = self._unreachable_or_closer(p, "TangentBug: round the whole boundary, the goal direction "
                                                   "at its point closest to the goal enters the obstacle")
             if done is None:     # round again, closer
-                self.exhaustive = {"phase": "round", "best": p, "best_d": d_goal, "min": math.inf}
+                self.exhaustive = _round_from(p, d_goal)
             return done
         self.exhaustive = None
         self.mode = "motion_to_goal"
