@@ -300,6 +300,12 @@ def _moving_world(rng: np.random.Generator, n_movables: int) -> World:
     return world
 
 
+def _scattered_poses(rng: np.random.Generator, world: World, robots: list) -> list[tuple[float, float, float]]:
+    """The movables' poses where they stand, then each robot's drawn anywhere in the 20 x 15 m world."""
+    poses = [(m.body.position.x, m.body.position.y, m.body.angle) for m in world.movables]
+    return poses + [(float(rng.uniform(0, 20)), float(rng.uniform(0, 15)), float(rng.uniform(-4, 4))) for _ in robots]
+
+
 def _robots(rng: np.random.Generator, n: int) -> list:
     """Stand-ins for robots (an index and a pymunk shape): disks, squares, triangles, hexagons."""
     import pymunk
@@ -422,8 +428,7 @@ def test_every_primitive_is_listed_in_every_cell_it_touches(seed, n_robots, fine
         world.add_static({"type": "circle", "center": tuple(rng.uniform(0, 20, 2)), "radius": float(rng.uniform(0.05, 2))},
                          f"disk{i}")
     robots = _robots(rng, n_robots)
-    poses = [(m.body.position.x, m.body.position.y, m.body.angle) for m in world.movables]
-    poses += [(float(rng.uniform(0, 20)), float(rng.uniform(0, 15)), float(rng.uniform(-4, 4))) for _ in robots]
+    poses = _scattered_poses(rng, world, robots)
     caster = RayCaster(world, "numba")
     bodies = Bodies(world.movables, robots)
     dyn = caster.index(bodies.geometry(poses), bodies=fine * bodies.n_bodies)
@@ -453,8 +458,7 @@ def test_a_batch_of_casts_gives_each_cast_its_own_hits(backend, seed, n_casts, n
     rng = np.random.default_rng(seed)
     world = _moving_world(rng, 5)
     robots = _robots(rng, n_robots)
-    poses = [(m.body.position.x, m.body.position.y, m.body.angle) for m in world.movables]
-    poses += [(float(rng.uniform(0, 20)), float(rng.uniform(0, 15)), float(rng.uniform(-4, 4))) for _ in robots]
+    poses = _scattered_poses(rng, world, robots)
     caster = RayCaster(world, backend)
     bodies = Bodies(world.movables, robots)
     dyn = caster.index(bodies.geometry(poses))
@@ -526,8 +530,7 @@ def test_scans_cast_together_from_a_beam_table_are_each_scan_alone(backend, seed
     rng = np.random.default_rng(seed)
     world = _moving_world(rng, 4)
     robots = _robots(rng, n_robots)
-    poses = [(m.body.position.x, m.body.position.y, m.body.angle) for m in world.movables]
-    poses += [(float(rng.uniform(0, 20)), float(rng.uniform(0, 15)), float(rng.uniform(-4, 4))) for _ in robots]
+    poses = _scattered_poses(rng, world, robots)
     caster = RayCaster(world, backend)
     dyn = caster.index(Bodies(world.movables, robots).geometry(poses))
     table = (np.sort(rng.uniform(-math.pi, math.pi, rays)) if rng.random() < 0.5
