@@ -14,7 +14,7 @@ from __future__ import annotations
 from . import behaviors, drives, game, sensors, shapes  # noqa: F401  (they register themselves)
 from .config import randomize  # noqa: F401  (registers the randomize: section)
 from ._version import __version__
-from .controller import Controller, Done, Observation, RobotInfo, Twist, Wheels, load_controller
+from .controller import Controller, Done, Observation, Observations, RobotInfo, Twist, Wheels, load_controller
 from .drives import AckermannCommand, DDDCommand, FWSCommand, MecanumWheels
 from .errors import ArenaError, ConfigError, ControllerError
 from .geometry import Pose
@@ -24,7 +24,7 @@ from .world import World
 
 
 __all__ = [
-    "load", "load_text", "Simulation", "World", "Controller", "Observation", "RobotInfo", "Twist",
-    "Wheels", "MecanumWheels", "AckermannCommand", "DDDCommand", "FWSCommand", "Done", "Pose", "RunResult", "RobotResult", "ArenaError", "ConfigError",
-    "ControllerError", "load_controller", "__version__",
+    "load", "load_text", "Simulation", "World", "Controller", "Observation", "Observations", "RobotInfo", "Twist",
+    "Wheels", "MecanumWheels", "AckermannCommand", "DDDCommand", "FWSCommand", "Done", "Pose", "RunResult",
+    "RobotResult", "ArenaError", "ConfigError", "ControllerError", "load_controller", "__version__",
 ]

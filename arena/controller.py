@@ -22,14 +22,15 @@ import pkgutil
 import sys
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Mapping, NamedTuple
+from typing import Any, Callable, Mapping, NamedTuple, Sequence
 
 import numpy as np
 
 from .errors import ControllerError
 from .geometry import Pose
+from .observations import Observation, Observations
 
-__all__ = ["Twist", "Wheels", "Done", "Controller", "Observation", "RobotInfo", "load_controller",
+__all__ = ["Twist", "Wheels", "Done", "Controller", "Observation", "Observations", "RobotInfo", "load_controller",
            "import_controller", "controller_ref", "shipped_controllers", "FunctionController", "STATUSES", "SHIPPED"]
 
 STATUSES = ("reached_goal", "unreachable", "gave_up", "timeout", "error", "done", "running")
@@ -100,86 +101,6 @@ class RobotInfo:
         raise ControllerError(f"robot {self.name!r} has no {' or '.join(types)} sensor (it has: {have})")
 
 
-class Observation:
-    """What a controller sees at one step: time, goal, its sensors' latest readings by
-    sensor name (``obs["lidar"]``) and its drive's state (``obs.drive``: wheel speeds,
-    steering angles, ...).
-
-    The simulation builds it lazily (:meth:`lazy`): the readings dict and the drive state
-    are made when the controller first reads them, so a controller that reads neither (or
-    is not called this step) costs nothing for them; both are the values of the moment
-    the observation was made.
-
-    >>> obs = Observation(1.5, (2.0, 0.0), {"bump": (False,)}, "r1")
-    >>> obs["bump"], "lidar" in obs, obs.drive
-    ((False,), False, {})
-    """
-
-    __slots__ = ("t", "goal", "robot", "_readings", "_drive", "_sensors", "_source")
-
-    def __init__(self, t: float, goal: tuple[float, float] | None, readings: dict[str, Any], robot: str,
-                 drive: dict[str, Any] | None = None) -> None:
-        self.t, self.goal, self.robot = t, goal, robot
-        self._readings: dict[str, Any] | None = readings
-        self._drive: dict[str, Any] | None = drive if drive is not None else {}
-        self._sensors = self._source = None
-
-    @classmethod
-    def lazy(cls, t: float, goal: tuple[float, float] | None, robot: str, sensors: Any, drive: Any) -> "Observation":
-        """An observation whose readings (``{s.name: s.reading for s in sensors}``) and drive
-        state (``drive.state()``) are built on first access. The caller guarantees that
-        neither changes while the observation can be read, or calls :meth:`freeze` first."""
-        obs = cls.__new__(cls)
-        obs.t, obs.goal, obs.robot = t, goal, robot
-        obs._readings = obs._drive = None
-        obs._sensors, obs._source = sensors, drive
-        return obs
-
-    @property
-    def readings(self) -> dict[str, Any]:
-        """Sensor name -> its latest reading."""
-        readings = self._readings
-        if readings is None:
-            readings = self._readings = {s.name: s.reading for s in self._sensors}
-        return readings
-
-    @readings.setter
-    def readings(self, value: dict[str, Any]) -> None:
-        self._readings = value
-
-    @property
-    def drive(self) -> dict[str, Any]:
-        """The drive's state (``wheel_speeds``, ``twist_feasible``, ``slip`` and the drive's own)."""
-        drive = self._drive
-        if drive is None:
-            drive = self._drive = self._source.state()
-        return drive
-
-    @drive.setter
-    def drive(self, value: dict[str, Any]) -> None:
-        self._drive = value
-
-    def freeze(self) -> None:
-        """Build what is still lazy now (the observation outlives the moment it shows)."""
-        self.readings, self.drive   # each property builds its part once
-
-    def __getitem__(self, name: str) -> Any:
-        readings = self._readings if self._readings is not None else self.readings
-        try:
-            return readings[name]
-        except KeyError:
-            raise KeyError(f"no sensor named {name!r}; available: {', '.join(readings)}") from None
-
-    def __contains__(self, name: str) -> bool:
-        return name in self.readings
-
-    def get(self, name: str, default: Any = None) -> Any:
-        return self.readings.get(name, default)
-
-    def __repr__(self) -> str:
-        return f"Observation(t={self.t:.3f}, goal={self.goal}, sensors={list(self.readings)})"
-
-
 class Controller:
     """Base class of controllers.
 
@@ -202,6 +123,14 @@ class Controller:
     def step(self, obs: Observation) -> Any:
         """Return a command, ``None`` (keep the last command) or :class:`Done`."""
         return None
+
+    #: Optional batched form of :meth:`step`, a classmethod ``step_many(cls, controllers,
+    #: observations)`` (an :class:`~arena.Observations`) returning what
+    #: ``[c.step(o) for c, o in zip(controllers, observations)]`` would: the same commands,
+    #: the same side effects in the same order. With many robots the simulation calls it once
+    #: for all the robots of the class due in a step (docs/swarm.md); ``None``: one ``step``
+    #: per robot. A subclass that overrides ``step`` and not ``step_many`` is called per robot.
+    step_many: Callable[..., Sequence[Any]] | None = None
 
     def finish(self, obs: Observation) -> Done | None:
         """Asked once when the run stops at ``max_time`` with this robot still running.

@@ -14,7 +14,7 @@ the heading towards the goal again. Sensing: a bump ring and the robot's pose.
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, Sequence
 
 import arena
 from arena.errors import ControllerError
@@ -34,6 +34,11 @@ class Constant(arena.Controller):
 
     def step(self, obs: arena.Observation) -> arena.Twist:
         return self.command
+
+    @classmethod
+    def step_many(cls, controllers: Sequence["Constant"], observations: arena.Observations) -> list[arena.Twist]:
+        """The batched :meth:`step`: each controller's constant command."""
+        return [c.command for c in controllers]
 
 
 def figure8_twist(t: float, a: float, b: float, period: float) -> tuple[float, float]:

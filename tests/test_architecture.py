@@ -22,7 +22,7 @@ PACKAGE = REPO / "arena"
 #: Layers, lowest first: (name, the files and folders it holds, relative to the repository).
 LAYERS: list[tuple[str, tuple[str, ...]]] = [
     ("base", ("arena/_version.py", "arena/errors.py", "arena/geometry.py", "arena/kinematics.py",
-              "arena/grid.py", "arena/expr.py", "arena/controller.py")),
+              "arena/grid.py", "arena/expr.py", "arena/observations.py", "arena/controller.py")),
     ("config", ("arena/config/",)),
     ("plugins", ("arena/shapes/", "arena/drives/", "arena/sensors/", "arena/behaviors/")),
     ("core", ("arena/world.py", "arena/robot.py", "arena/sim/", "arena/recording/", "arena/guard.py")),

@@ -283,19 +283,21 @@ def _self_fingerprint(name: str) -> str:
 # limited-command report (clipped_steps, driven_steps, max_excess; written only for a robot
 # some limit acted on): the cases whose robots were limited changed only by those keys, and
 # hashing the results without them gives the previous values (the engine did not move a bit).
+# Fingerprints only (hashes unchanged) for the four cases whose controller module,
+# controllers/basic_motion.py, gained Constant.step_many (the batched call gives the same runs).
 GOLDEN_SELF: dict[str, tuple[str, str]] = {
     # all_sensors regenerated on purpose: its movable box moved from (6, 2) to (6, 2.6), off the
     # ackermann robot that started inside it (a robot may no longer start on a movable
     # obstacle); with the box where it was and that check off, the engine still gives 806c57a0913027d2
     'all_sensors': ('e3b0c44298fc', '75fb1ed11275d4c8'),
-    'bench_core_1': ('372c43304bd1', '6fa8c8b2b563bdff'),
-    'bench_core_100': ('372c43304bd1', '0542fff1ab043e92'),
+    'bench_core_1': ('774b20ca0ff1', '6fa8c8b2b563bdff'),
+    'bench_core_100': ('774b20ca0ff1', '0542fff1ab043e92'),
     'bench_gym': ('f5b11e9ea513', 'f73876e7e7cb36cb'),
 }
 GOLDEN_FILES: dict[str, tuple[str, str]] = {
-    'worlds/demo.yaml': ('1469b130bf9a', '3eb4323d16dc907f'),
+    'worlds/demo.yaml': ('40251a0b2792', '3eb4323d16dc907f'),
     'worlds/bitmap_room.yaml': ('9b7b26533b5a', '112a910390bb8974'),
-    'worlds/drives/ackermann_figure8.yaml': ('1bb47da78549', 'a65f3c051689ba59'),
+    'worlds/drives/ackermann_figure8.yaml': ('c3b1ded47b13', 'a65f3c051689ba59'),
     'worlds/drives/ackermann_three_point.yaml': ('c45086d18875', 'cc38aab9c519f980'),
     'worlds/drives/ddd_free_pivots.yaml': ('4038ddf662c8', 'f4344cc73414d682'),
     'worlds/drives/ddd_locked_pivots.yaml': ('1595fb1bbe9d', 'f2e930cff5587807'),

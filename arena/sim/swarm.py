@@ -29,6 +29,7 @@ import numpy as np
 
 from ..drives.parking import ParkingLot
 from ..sensors.frame import SensingFrame
+from .batched import Batches
 
 __all__ = ["Swarm", "ArrayPoseFrame"]
 
@@ -87,6 +88,8 @@ class Swarm:
         self._groups: dict[int, set[int]] = {}              # controller period -> robots
         self._group_arrays: dict[int, np.ndarray] = {}
         self._dirty: list[int] = list(range(n))
+        #: the robots whose controllers are called in batches (arena.sim.batched)
+        self.batches = Batches(self)
         for robot in robots:
             robot._swarm = self
         self._sync()
@@ -121,6 +124,7 @@ class Swarm:
                     self._groups.setdefault(period, set()).add(i)
                     self._group_arrays.pop(period, None)
                 self._period_of[i] = period
+            self.batches.sync(i, period)
         #: whether a running robot has a goal (else a step checks none)
         self.goals = bool((self.running & ~np.isnan(self.goal_x)).any())
 
@@ -143,15 +147,21 @@ class Swarm:
         """Call the controllers due, the teleop commands and the drives not parked (in index
         order), park the drives that hold their commands, and drive every body."""
         sim, robots, lot, parked = self.sim, self.robots, self.lot, self.parked
+        batches = self.batches
         if lot.woken:
             parked[lot.woken] = False
+            batches.stale(lot.woken)
             lot.woken.clear()
         if self._dirty:
             self._sync()
         need = self.running & ~parked
         due = self._due(steps)
+        pending = None
         if due is not None:
+            pending = batches.run(steps, due, sim.teleop)   # the batched controllers' commands
             need |= due
+            if pending:
+                need[list(pending)] = True
         teleop = sim.teleop
         if teleop:
             for name in teleop:
@@ -167,11 +177,16 @@ class Swarm:
                 continue
             if teleop and robot.name in teleop:
                 sim._command(robot, teleop[robot.name])
+            elif pending and robot.index in pending:
+                batches.apply(robot, pending[robot.index])
             elif robot._controller is not None and steps % robot._controller_period == 0:
                 run_controller(robot)   # a parked drive given its command again stays parked
             if robot._status == "running" and robot.drive._park is None:
                 update(robot, dt, updated, twists, to_park)
+        if batches.events:   # those of robots that ended before their turn
+            batches.events.clear()
         if lot.woken:   # drives changed by another robot's controller during the loop
+            batches.stale(lot.woken)
             done = set(updated)
             for i in lot.woken:
                 robot = robots[i]
