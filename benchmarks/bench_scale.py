@@ -25,8 +25,13 @@ Targets (issue 16; this machine, dt 0.01): 1000 lidar robots RTF >= 1, 300 >= 5,
 circles >= 3 M rays/s; 10,000 obstacles load in <= 2 s; a 4000² bitmap loads in <= 1.5 s
 and ``occupancy()`` returns in <= 0.1 s; a recorded hour peaks at <= 400 MB.
 
+The robots part measures arena as it runs by default: from the swarm threshold (24 robots)
+the constant-twist controllers are called in one batched call per step
+(``Constant.step_many``); ``--per-robot`` measures each such case with one ``step`` call
+per robot too, printed beside it (column ``controller call``).
+
 Usage: ``.venv/bin/python benchmarks/bench_scale.py [--robots 1,10,100] [--only robots,obstacles,bitmap,record]
-[--quick]``
+[--quick] [--controller-rate 10] [--per-robot]``
 """
 
 from __future__ import annotations
@@ -51,6 +56,7 @@ sys.path.insert(0, str(HERE.parent))
 import arena  # noqa: E402
 from arena.report import print_table  # noqa: E402
 from arena.sensors.raycast import RayCaster, raycaster  # noqa: E402
+from arena.sim.bodies import BATCH_MIN  # noqa: E402
 
 SIZE = 100.0
 BEAMS, RANGE = 360, 10.0
@@ -66,9 +72,10 @@ TARGET_RTF = {(100, True): 25.0, (300, True): 5.0, (1000, True): 1.0, (1000, Fal
 
 # 1. robots ------------------------------------------------------------------------------------------
 def swarm_scenario(n: int, lidar: bool, n_boxes: int = 200, seed: int = 0,
-                   controller_rate: float | None = None) -> dict[str, Any]:
+                   controller_rate: float | None = None, per_robot: bool = False) -> dict[str, Any]:
     """``n`` robots on a square grid over the world; boxes where no robot's circle reaches;
-    ``controller_rate`` [Hz]: the controllers' rate (None: every step)."""
+    ``controller_rate`` [Hz]: the controllers' rate (None: every step); ``per_robot``: the
+    constant twist without its batched form (one ``step`` call per robot, ``per_robot.py``)."""
     rng = np.random.default_rng(seed)
     side = int(math.ceil(math.sqrt(n)))
     spacing = SIZE / side
@@ -85,8 +92,12 @@ def swarm_scenario(n: int, lidar: bool, n_boxes: int = 200, seed: int = 0,
         boxes.append({"type": "rect", "center": [float(x), float(y)], "size": [float(w), float(h)],
                       "heading_deg": float(rng.uniform(0, 180))})
     model = dict(MODEL, sensors=[LIDAR] if lidar else [])
+    controller = dict(CONTROLLER, **({"rate": controller_rate} if controller_rate is not None else {}))
+    if per_robot:
+        import per_robot as one_by_one
+        controller["class"] = one_by_one.REF
     robots = [{"name": f"r{i}", "pose": [float(x), float(y), float(rng.uniform(-180, 180))], "model": model,
-               "controller": CONTROLLER if controller_rate is None else dict(CONTROLLER, rate=controller_rate)}
+               "controller": controller}
               for i, (x, y) in enumerate(starts)]
     return {"name": f"scale-{n}{'-lidar' if lidar else ''}", "seed": seed, "dt": 0.01, "max_time": 1e9,
             "world": {"size": [SIZE, SIZE], "obstacles": boxes}, "robots": robots}
@@ -110,10 +121,11 @@ def _timed_cpu(fn: Callable[[], None], chunk: int, min_time: float, max_steps: i
             return n, time.process_time() - c0, wall
 
 
-def bench_swarm(n: int, lidar: bool, min_time: float, controller_rate: float | None = None) -> dict[str, float]:
+def bench_swarm(n: int, lidar: bool, min_time: float, controller_rate: float | None = None,
+                per_robot: bool = False) -> dict[str, Any]:
     t0 = time.perf_counter()
-    sim = arena.load_text(yaml.safe_dump(swarm_scenario(n, lidar, controller_rate=controller_rate)),
-                          file=f"<scale-{n}>")
+    sim = arena.load_text(yaml.safe_dump(swarm_scenario(n, lidar, controller_rate=controller_rate,
+                                                        per_robot=per_robot)), file=f"<scale-{n}>")
     load = time.perf_counter() - t0
     for _ in range(20):   # warm-up: two lidar rounds (numba's compiled code is cached on disk)
         sim.step()
@@ -126,13 +138,18 @@ def bench_swarm(n: int, lidar: bool, min_time: float, controller_rate: float | N
             space.step(h)
     base_steps, base = _timed(bare, 10, min(min_time, 2.0), steps)
     sps = steps / wall
-    return {"robots": n, "lidar": lidar, "load": load, "steps_per_s": sps, "rtf": sps * sim.dt,
+    # "batched": the swarm step calls Constant.step_many once (from BATCH_MIN robots); else a step per robot
+    call = "per robot" if per_robot or sim.swarm is None else "batched"
+    return {"robots": n, "lidar": lidar, "call": call, "load": load, "steps_per_s": sps, "rtf": sps * sim.dt,
             "rtf_cpu": steps / cpu * sim.dt,
             "us_robot_step": 1e6 / (sps * n), "pymunk_sps": base_steps / base,
             "vs_pymunk": (base / base_steps) / (wall / steps)}
 
 
-def run_robots(counts: tuple[int, ...], min_time: float, controller_rate: float | None = None) -> list[dict[str, float]]:
+def run_robots(counts: tuple[int, ...], min_time: float, controller_rate: float | None = None,
+               per_robot: bool = False) -> list[dict[str, Any]]:
+    """The robots table; ``per_robot``: each case also with one controller call per robot
+    (the controllers' batched form off), printed beside the batched call."""
     rate = "every step" if controller_rate is None else f"at {controller_rate:g} Hz"
     print(f"1. robots: differential drives circling in a {SIZE:g} x {SIZE:g} m world with 200 boxes, dt 0.01, "
           f"controllers {rate}")
@@ -141,21 +158,27 @@ def run_robots(counts: tuple[int, ...], min_time: float, controller_rate: float 
     rows = []
     for lidar in (False, True):
         for n in counts:
-            r = bench_swarm(n, lidar, min_time, controller_rate)
-            rows.append(r)
-            target = TARGET_RTF.get((n, lidar))
-            mark = "" if target is None else f">= {target:g}: {'met' if r['rtf'] >= target else 'MISSED'}"
-            print(f"  N={n:5d} lidar={'yes' if lidar else 'no ':3s} load {r['load']:6.2f} s  "
-                  f"{r['steps_per_s']:10,.1f} steps/s  RTF {r['rtf']:9.3f} (CPU time {r['rtf_cpu']:9.3f})  "
-                  f"{r['us_robot_step']:8.1f} us/robot-step  "
-                  f"pymunk {r['pymunk_sps']:9,.0f} steps/s  vs pymunk {r['vs_pymunk']:.3f}  {mark}", flush=True)
+            for one_by_one in (False, True) if per_robot and n >= BATCH_MIN else (False,):
+                r = bench_swarm(n, lidar, min_time, controller_rate, one_by_one)   # (below BATCH_MIN: per robot)
+                rows.append(r)
+                _print_robots_row(r)
     print()
-    print_table(("robots", "lidar", "load s", "steps/s", "RTF", "RTF (CPU time)", "us/robot-step", "bare pymunk steps/s",
-                 "vs pymunk"),
-                [(str(r["robots"]), "yes" if r["lidar"] else "no", f"{r['load']:.2f}", f"{r['steps_per_s']:,.1f}",
-                  f"{r['rtf']:,.3f}", f"{r['rtf_cpu']:,.3f}", f"{r['us_robot_step']:,.1f}", f"{r['pymunk_sps']:,.0f}",
-                  f"{r['vs_pymunk']:.3f}") for r in rows])
+    print_table(("robots", "lidar", "controller call", "load s", "steps/s", "RTF", "RTF (CPU time)", "us/robot-step",
+                 "bare pymunk steps/s", "vs pymunk"),
+                [(str(r["robots"]), "yes" if r["lidar"] else "no", r["call"], f"{r['load']:.2f}",
+                  f"{r['steps_per_s']:,.1f}", f"{r['rtf']:,.3f}", f"{r['rtf_cpu']:,.3f}", f"{r['us_robot_step']:,.1f}",
+                  f"{r['pymunk_sps']:,.0f}", f"{r['vs_pymunk']:.3f}") for r in rows])
     return rows
+
+
+def _print_robots_row(r: dict[str, Any]) -> None:
+    n, lidar = r["robots"], r["lidar"]
+    target = TARGET_RTF.get((n, lidar))
+    mark = "" if target is None else f">= {target:g}: {'met' if r['rtf'] >= target else 'MISSED'}"
+    print(f"  N={n:5d} lidar={'yes' if lidar else 'no ':3s} {r['call']:9s} load {r['load']:6.2f} s  "
+          f"{r['steps_per_s']:10,.1f} steps/s  RTF {r['rtf']:9.3f} (CPU time {r['rtf_cpu']:9.3f})  "
+          f"{r['us_robot_step']:8.1f} us/robot-step  "
+          f"pymunk {r['pymunk_sps']:9,.0f} steps/s  vs pymunk {r['vs_pymunk']:.3f}  {mark}", flush=True)
 
 
 # 2. obstacles ---------------------------------------------------------------------------------------
@@ -440,11 +463,13 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="short timings (noisy)")
     ap.add_argument("--controller-rate", type=float, default=None,
                     help="[Hz] the robots part's controller rate (default: every step)")
+    ap.add_argument("--per-robot", action="store_true",
+                    help="the robots part also with one controller call per robot (the batched step_many off)")
     args = ap.parse_args()
     parts = set(args.only.split(","))
     t = 1.0 if args.quick else 4.0
     if "robots" in parts:
-        run_robots(tuple(int(v) for v in args.robots.split(",")), t, args.controller_rate)
+        run_robots(tuple(int(v) for v in args.robots.split(",")), t, args.controller_rate, args.per_robot)
         print()
     if "obstacles" in parts:
         run_obstacles(tuple(int(v) for v in args.obstacles.split(",")), t / 2)

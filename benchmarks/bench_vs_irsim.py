@@ -10,7 +10,9 @@ the lanes, so both simulators move the same bodies the same way, collision-free.
   arena's controllers called every 0.01 s step (``100``) and at IR-SIM's control rate of
   10 Hz (``100@10Hz``: IR-SIM runs its behaviour once per 0.1 s step, so this case makes
   as many controller calls as IR-SIM does). The lidar is 360 beams, 10 m, sampled at 10 Hz
-  in both.
+  in both. With 100 robots arena calls the constant-twist controllers in one batched call per
+  step (``Constant.step_many``, arena's default); the ``P`` cases (``100P``, ``100P@10Hz``)
+  call them one robot at a time (``per_robot.py``), so both gains are on the table.
 
 arena steps at its default dt = 0.01 (rigid-body physics, pymunk); IR-SIM at its default
 step_time = 0.1 (kinematic steps, ``collision_mode: stop``), with the lidar sampled every
@@ -25,7 +27,7 @@ runs whole 20-s episodes from the start poses (arena: a fresh load, untimed; IR-
 Targets (issue 16): 100 robots >= 5x IR-SIM's RTF (shown for both control rates); 10 lidar
 robots >= 30x.
 
-Usage: ``.venv/bin/python benchmarks/bench_vs_irsim.py [--repeats 3] [--quick] [--cases 1,1L,10L,100,100@10Hz]``
+Usage: ``.venv/bin/python benchmarks/bench_vs_irsim.py [--repeats 3] [--quick] [--cases 1,1L,10L,100,100P,100@10Hz]``
 """
 
 from __future__ import annotations
@@ -56,11 +58,12 @@ WALL = 0.5
 RADIUS, SPEED = 0.2, 0.3
 BEAMS, RANGE = 360, 10.0
 IRSIM_VERSION = "2.12.*"
-#: case -> (robots, lidar, arena's controller rate [Hz]; None: every step)
-CASES = {"1": (1, False, None), "1L": (1, True, None), "10L": (10, True, None), "100": (100, False, None),
-         "100@10Hz": (100, False, 10.0)}
+#: case -> (robots, lidar, arena's controller rate [Hz]; None: every step, one step call per robot)
+CASES = {"1": (1, False, None, False), "1L": (1, True, None, False), "10L": (10, True, None, False),
+         "100": (100, False, None, False), "100P": (100, False, None, True),
+         "100@10Hz": (100, False, 10.0, False), "100P@10Hz": (100, False, 10.0, True)}
 EPISODE = 20.0    # simulated seconds per episode: the robots stay in their lanes (6 m of 36 m)
-TARGETS = {"100": 5.0, "100@10Hz": 5.0, "10L": 30.0}
+TARGETS = {"100": 5.0, "100@10Hz": 5.0, "100P": 5.0, "100P@10Hz": 5.0, "10L": 30.0}
 
 
 ROWS = 10          # robot lanes across the world (y); boxes stand between them
@@ -95,12 +98,16 @@ def robot_starts(n: int) -> list[tuple[float, float, float, float, float]]:
 
 
 # arena --------------------------------------------------------------------------------------------
-def arena_scenario(n: int, lidar: bool, rate: float | None = None) -> dict[str, Any]:
+def arena_scenario(n: int, lidar: bool, rate: float | None = None, per_robot: bool = False) -> dict[str, Any]:
     sensors = [{"name": "lidar", "type": "lidar", "beams": BEAMS, "range": [0.05, RANGE], "rate": 10}] if lidar else []
     model = {"shape": {"type": "circle", "radius": RADIUS}, "mass": 1.0,
              "drive": {"type": "differential", "wheel_radius": 0.05, "axle_half_length": 0.15},
              "sensors": sensors}
     controller: dict[str, Any] = {"class": "controllers.basic_motion:Constant", "params": {"v": SPEED}}
+    if per_robot:   # the same controller without its batched form
+        sys.path.insert(0, str(HERE))
+        import per_robot as one_by_one
+        controller["class"] = one_by_one.REF
     if rate is not None:
         controller["rate"] = rate
     return {"name": f"vs-irsim-{n}{'L' if lidar else ''}", "dt": 0.01, "max_time": 1e9, "seed": 1,
@@ -114,8 +121,8 @@ def arena_scenario(n: int, lidar: bool, rate: float | None = None) -> dict[str, 
 class ArenaCase:
     """arena on one case: episodes of ``EPISODE`` simulated seconds from the start poses."""
 
-    def __init__(self, n: int, lidar: bool, rate: float | None = None) -> None:
-        self.text = yaml.safe_dump(arena_scenario(n, lidar, rate))
+    def __init__(self, n: int, lidar: bool, rate: float | None = None, per_robot: bool = False) -> None:
+        self.text = yaml.safe_dump(arena_scenario(n, lidar, rate, per_robot))
         arena.load_text(self.text).step()   # warm-up: imports, compiled kernels
 
     def rtf(self, min_wall: float) -> float:
@@ -212,16 +219,17 @@ def ensure_irsim() -> Path:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=3, help="arena/IR-SIM pairs per case")
-    ap.add_argument("--cases", default="1,1L,10L,100,100@10Hz",
-                    help="comma-separated cases (L: with lidar; @10Hz: arena's controllers at 10 Hz)")
+    ap.add_argument("--cases", default="1,1L,10L,100,100P,100@10Hz,100P@10Hz",
+                    help="comma-separated cases (L: with lidar; P: one controller call per robot, the batched "
+                         "step_many off; @10Hz: arena's controllers at 10 Hz)")
     ap.add_argument("--quick", action="store_true", help="short measurements (noisy)")
     args = ap.parse_args()
     rows = []
     with tempfile.TemporaryDirectory() as tmpdir:
         tmp = Path(tmpdir)
         for key in args.cases.split(","):
-            n, lidar, rate = CASES[key]
-            ours, theirs = ArenaCase(n, lidar, rate), IrsimCase(tmp, n, lidar)
+            n, lidar, rate, per_robot = CASES[key]
+            ours, theirs = ArenaCase(n, lidar, rate, per_robot), IrsimCase(tmp, n, lidar)
             wall = 0.3 if args.quick else 2.0
             pairs = []
             for k in range(args.repeats):
@@ -235,8 +243,14 @@ def main() -> None:
                          statistics.median(ratios), min(ratios), max(ratios)))
     from arena.report import print_table
     print()
-    print_table(("case", "robots", "lidar", "arena RTF", "IR-SIM RTF", "ratio (median of pairs)", "range", "target"),
-                [(key, str(n), "360 x 10 m" if lidar else "-", f"{a:,.2f}", f"{b:,.3f}", f"{r:,.1f}x",
+    from arena.sim.bodies import BATCH_MIN
+
+    def call(key: str) -> str:   # how arena calls the controllers in this case
+        n, _, _, per_robot = CASES[key]
+        return "batched" if n >= BATCH_MIN and not per_robot else "per robot"
+    print_table(("case", "robots", "lidar", "controller call", "arena RTF", "IR-SIM RTF", "ratio (median of pairs)",
+                 "range", "target"),
+                [(key, str(n), "360 x 10 m" if lidar else "-", call(key), f"{a:,.2f}", f"{b:,.3f}", f"{r:,.1f}x",
                   f"{lo:,.1f}-{hi:,.1f}x",
                   (f">= {TARGETS[key]:g}x: {'met' if r >= TARGETS[key] else 'MISSED'}" if key in TARGETS else ""))
                  for key, n, lidar, a, b, r, lo, hi in rows])
