@@ -37,6 +37,7 @@ try:
     _set_vel, _set_angvel = _cp.cpBodySetVelocity, _cp.cpBodySetAngularVelocity
 except (ImportError, AttributeError):  # pragma: no cover - another pymunk layout
     _cp = None
+_cos, _sin = math.cos, math.sin   # (a global each: ``math.cos`` is two lookups per call)
 
 
 class _SwarmField:
@@ -99,6 +100,9 @@ class Robot:
             joint.max_bias = 0.0  # velocity coupling only: the control body's position is irrelevant
             joint.max_force = limit
         world.space.add(self.body, self.shape, self.control_body, pivot, gear)
+        # the bodies' cffi handles, for the per-step reads and writes (fixed for the body's life)
+        self._cbody = self.body._body if _cp is not None else None
+        self._ccontrol = self.control_body._body if _cp is not None else None
         #: the pose read once after a physics step, while the simulation processes that step
         #: (sensors, recording, goal, zones); ``None`` everywhere else (see :meth:`read_pose`)
         self._pose_cache: tuple[float, float, float] | None = None
@@ -135,12 +139,25 @@ class Robot:
     def read_pose(self) -> tuple[float, float, float]:
         """The body's pose ``(x, y, theta)`` read from pymunk now (``pose`` may be the copy
         the simulation took right after this step's physics, which is the same value)."""
-        if _cp is not None:
-            body = self.body._body
+        body = self._cbody
+        if body is not None:
             p = _get_pos(body)
             return (p.x, p.y, _get_angle(body))
         p = self.body.position
         return (p.x, p.y, self.body.angle)
+
+    @staticmethod
+    def read_poses(robots: "list[Robot]") -> list[tuple[float, float, float]]:
+        """:meth:`read_pose` of each of ``robots``, in order (the step reads them all at once)."""
+        poses = []
+        for robot in robots:
+            body = robot._cbody
+            if body is not None:
+                p = _get_pos(body)
+                poses.append((p.x, p.y, _get_angle(body)))
+            else:
+                poses.append(robot.read_pose())
+        return poses
 
     @property
     def running(self) -> bool:
@@ -153,15 +170,19 @@ class Robot:
         the body takes it exactly, otherwise a twist beyond what ``max_accel`` and
         ``max_angular_accel`` reach in ``dt`` is counted as limited. ``None`` (a halt): neither.
         """
-        if _cp is not None:
-            body = self.body._body
-            th = _get_angle(body)
-        else:
-            th = self.body.angle
-        c, s = math.cos(th), math.sin(th)
+        self.drive_body((vx, vy, omega), dt)
+
+    def drive_body(self, twist: tuple[float, float, float], dt: float | None = None) -> None:
+        """:meth:`apply_twist` with the twist ``(vx, vy, omega)`` as one tuple, as
+        :meth:`Drive.update <arena.drives.base.Drive.update>` returns it (the step's call:
+        a call with ``*twist`` costs more than this whole method's arithmetic)."""
+        vx, vy, omega = twist
+        body = self._cbody
+        th = _get_angle(body) if body is not None else self.body.angle
+        c, s = _cos(th), _sin(th)
         wx, wy = c * vx - s * vy, s * vx + c * vy
-        if _cp is not None:
-            control = self.control_body._body
+        if body is not None:
+            control = self._ccontrol
             _set_vel(control, (wx, wy))
             _set_angvel(control, omega)
         else:

@@ -43,14 +43,16 @@ class ParkingLot:
         ticks: steps issued so far (the simulation adds one per step, once the drives it
             calls have been updated); a drive parked at ``since`` owes ``ticks - since``.
         woken: the indices given to :meth:`Parking.park` of the drives that left the lot
-            by their own methods (a command, ``stop``...), in the order they left.
+            by their own methods (a command, ``stop``...), in the order they left; None for
+            a lot made with ``listens=False``, whose user looks at each drive's ``_park``.
     """
 
     __slots__ = ("ticks", "woken")
 
-    def __init__(self) -> None:
+    def __init__(self, listens: bool = True) -> None:
         self.ticks = 0
-        self.woken: list[int] = []
+        # None: nobody reads which drives left (the caller checks each drive's ``_park``)
+        self.woken: list[int] | None = [] if listens else None
 
 
 class Parking:
@@ -104,7 +106,8 @@ class Parking:
         self._settle()
         lot, _, _, index = self._park  # type: ignore[misc]
         self._park = None
-        lot.woken.append(index)
+        if lot.woken is not None:
+            lot.woken.append(index)
 
     def unpark(self) -> None:
         """Leave the lot, settled, without telling it (the simulation's own call)."""

@@ -18,32 +18,56 @@ __all__ = ["Trajectory"]
 
 
 class Trajectory:
-    """A bounded, decimating record of ``(t, x, y, theta, ...)`` rows."""
+    """A bounded, decimating record of ``(t, x, y, theta, ...)`` rows.
+
+    Rows are gathered in a list and copied into the array :data:`CHUNK` at a time: one
+    numpy row assignment costs as much as the rest of a simulation step of one robot, one
+    per :data:`CHUNK` rows does not. The array and the rows it holds are those of copying
+    each row as it comes.
+    """
+
+    #: rows gathered before they are copied into the array together
+    CHUNK = 64
 
     def __init__(self, max_points: int, every: int, columns: int = 4) -> None:
         self.max_points = max_points
         self.every = max(1, every)
         self._data = np.empty((max_points, columns))
-        self._n = 0
+        self._n = 0                                  # rows in the array
+        self._rows: list[tuple[float, ...]] = []     # rows after those, not copied yet
 
     def maybe_add(self, step: int, row: tuple[float, ...]) -> None:
         if step % self.every:
             return
-        if self._n == self.max_points:
+        rows = self._rows
+        if self._n + len(rows) == self.max_points:
+            self._flush()
             kept = self._data[: self._n : 2].copy()
             self._n = len(kept)
             self._data[: self._n] = kept
             self.every *= 2
             if step % self.every:
                 return
-        self._data[self._n] = row
-        self._n += 1
+            rows = self._rows
+        rows.append(row)
+        if len(rows) == self.CHUNK:
+            self._flush()
+
+    def _flush(self) -> None:
+        """Copy the gathered rows into the array."""
+        rows = self._rows
+        if rows:
+            n = self._n
+            self._data[n : n + len(rows)] = rows
+            self._n = n + len(rows)
+            self._rows = []
 
     def array(self) -> np.ndarray:
+        self._flush()
         return self._data[: self._n].copy()
 
     def __len__(self) -> int:
-        return self._n
+        return self._n + len(self._rows)
 
 
 class TrajectoryBatch:

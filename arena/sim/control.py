@@ -129,8 +129,8 @@ class Control:
                     obs.freeze()
                 else:
                     robot._spare_obs = obs
-            if command is not robot.last_command or robot.drive._park is None or not robot.drive.holds(command):
-                self._command(robot, command)   # (else: parked, given its last command again: nothing changes)
+            if command is not robot.last_command or not robot.drive.holds(command):
+                self._command(robot, command)   # (else: given its last command again, it changes nothing)
         except KeyboardInterrupt:
             raise
         except BaseException as exc:  # noqa: BLE001 - a user's controller may raise anything: the run goes on
@@ -156,10 +156,10 @@ class Control:
     def _command(self, robot: Robot, command: Any) -> None:
         if command is None:
             return
-        if command is robot.last_command:
-            drive = robot.drive
-            if drive._park is not None and drive.holds(command):   # parked, held: it changes nothing
-                return
+        if command is robot.last_command and robot.drive.holds(command):
+            # the drive holds it (Drive.command would only mark it fresh, which changes nothing
+            # for a drive that holds its command), and a parked drive stays parked
+            return
         if isinstance(command, Done):
             status = command.status
             if status == "reached_goal" and not self.goal_reached(robot):

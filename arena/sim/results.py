@@ -45,9 +45,12 @@ class Results:
     def _log_reading(self, robot: Robot, sensor: Any) -> None:
         self.sensor_log.add(robot.name, sensor, round(self.t, 9))  # type: ignore[union-attr]
 
-    def _record(self, robot: Robot) -> None:
+    def _record(self, robot: Robot, pose: tuple[float, float, float] | None = None) -> None:
+        """Add the trajectory sample of ``robot`` (at ``pose``: its pose now, given by a
+        caller that has read it) when this step is one of its sampling steps."""
         trajectory = self.trajectories[robot.name]
         if self.steps % trajectory.every:   # not a sample step: skip reading the pose (hot path)
             return
-        x, y, th = robot.pose
-        trajectory.maybe_add(self.steps, (self.t, x, y, th, *robot.drive.state_row()))
+        x, y, th = robot.pose if pose is None else pose
+        extra = robot.drive.state_row()   # drive state columns (steer, pod angles...), often none
+        trajectory.maybe_add(self.steps, (self.t, x, y, th, *extra) if extra else (self.t, x, y, th))

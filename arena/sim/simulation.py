@@ -11,6 +11,7 @@ import numpy as np
 from ..behaviors.movers import Movers
 from ..config.registry import SECTIONS
 from ..config.scenario import ScenarioSpec, scenario_from_dict
+from ..drives.parking import ParkingLot
 from ..recording import RunResult, SensorLog, Trajectory, TrajectoryBatch
 from ..robot import Robot
 from ..sensors.frame import SensingFrame
@@ -120,6 +121,11 @@ class Simulation(Hooks, Control, Results):
         #: what the sensors see each step (arena.sensors.frame), refreshed after every physics step
         self.frame = (ArrayPoseFrame if batched else SensingFrame)(self.world, self.robots)
         self.frame.update(self.t, self.steps, [robot.read_pose() for robot in self.robots])
+        #: one robot at a time: the lot of each robot's parked drive (arena.drives.parking),
+        #: ticked at the robot's turn in the step, when its update would have been called
+        self._lots = [ParkingLot(listens=False) for _ in self.robots] if not batched else []
+        #: the trajectories' first sampling interval, which divides every later one (they double)
+        self._record_every = every
         #: the robots' bodies read and driven in batches (many robots), or None: one by one
         self.bodies: BodyBatch | None = BodyBatch(self.world.space, self.robots) if batched else None
         frame = self.frame
@@ -210,7 +216,18 @@ class Simulation(Hooks, Control, Results):
                 elif robot._controller is not None and steps % robot._controller_period == 0:
                     self._run_controller(robot)
                 if robot._status == "running":
-                    robot.apply_twist(*robot.drive.update(dt), dt)
+                    drive = robot.drive
+                    park = drive._park
+                    if park is not None:   # parked: this step's update is a tick of its lot
+                        park[0].ticks += 1
+                        robot.drive_body(drive.velocity, dt)
+                    else:
+                        fresh = drive._fresh
+                        robot.drive_body(drive.update(dt), dt)
+                        if not fresh and drive.parkable():
+                            # no command since the last update, and the next repeats this one
+                            # (arena.drives.parking): count the steps instead of calling it
+                            drive.park(self._lots[robot.index], robot.index, dt)
         if self.substeps == 1:
             self.world.space.step(dt)
         else:
@@ -236,23 +253,26 @@ class Simulation(Hooks, Control, Results):
         """The robots' paths, sensors, goal checks, trajectory samples and zones after a step,
         one robot at a time (few robots; many: :meth:`Swarm.after_physics`)."""
         robots = self.robots
-        trajectories = self.trajectories
         try:
             # Bodies do not move until the next physics step: read each pose once for the
             # path, sensors, goal check, recording and zones (Robot.pose returns the copy),
             # and hand the sensors one frame of this step.
-            poses = [robot.read_pose() for robot in robots]
-            for i, (x, y, th) in enumerate(poses):
-                if not math.isfinite(x + y + th):     # NaN or infinite anywhere: the physics diverged
-                    poses[i] = self._diverged(robots[i], (x, y, th))
+            poses = Robot.read_poses(robots)
+            isfinite = math.isfinite
+            for x, y, th in poses:
+                if not isfinite(x + y + th):     # NaN or infinite anywhere: the physics diverged
+                    for i, (x, y, th) in enumerate(poses):
+                        if not isfinite(x + y + th):
+                            poses[i] = self._diverged(robots[i], (x, y, th))
+                    break
             frame = self.frame
             frame.update(self.t, steps, poses)
+            hypot = math.hypot
             for robot, pose in zip(robots, poses):
                 robot._pose_cache = pose
                 last = robot._last_finite_pose
-                robot._path_length += math.hypot(pose[0] - last[0], pose[1] - last[1])  # from the last finite pose
+                robot._path_length += hypot(pose[0] - last[0], pose[1] - last[1])  # from the last finite pose
                 robot._last_finite_pose = pose
-            for robot in robots:
                 for sensor in robot.sensors:
                     if sensor._after_physics_hook:
                         sensor.after_physics(frame)
@@ -263,9 +283,9 @@ class Simulation(Hooks, Control, Results):
             for robot in robots:
                 if robot._status == "running" and robot._goal is not None and self.goal_reached(robot):
                     self._reach_goal(robot)
-            for robot in robots:
-                if not steps % trajectories[robot.name].every:
-                    self._record(robot)
+            if not steps % self._record_every:   # a sampling step of some trajectory
+                for robot, pose in zip(robots, poses):
+                    self._record(robot, pose)
             if self.world.zones:
                 self._update_zones()
         finally:
