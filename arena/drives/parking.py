@@ -11,7 +11,9 @@ settles those steps (the same counts, the same wheel-angle sums in the same orde
 read (:attr:`~arena.drives.base.Drive.limits`, ``wheel_angles``) and leaves the lot when it is
 changed (a command, ``update``, ``stop``, a new wheel speed or noise), telling the lot
 (``lot.woken``) so the simulation calls it again. Every value read is the one the calls
-would have given (``tests/test_vector_path.py``).
+would have given (``tests/test_vector_path.py``). The swarm parks its drives on one lot
+ticked once per step; the scalar step gives each robot its own lot, ticked at the robot's
+turn (``tests/test_scalar_parking.py``).
 
 >>> from arena.drives import DRIVES
 >>> from arena.config.schema import Ctx
