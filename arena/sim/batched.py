@@ -111,11 +111,17 @@ class Batches:
         self.held[rows] = _STALE
 
     def _group(self, key: tuple) -> tuple:
+        """The group's running robots: their rows (a slice when they are contiguous), robots,
+        controllers and names (rebuilt when one's status or controller changes: :meth:`sync`)."""
         group = self._cache.get(key)
         if group is None:
-            rows = np.array(sorted(self._members[key]), dtype=np.intp)
+            running = self.swarm.running
+            rows = np.array(sorted(i for i in self._members[key] if running[i]), dtype=np.intp)
             robots = [self.robots[i] for i in rows.tolist()]
-            group = self._cache[key] = (rows, robots, [r._controller for r in robots], tuple(r.name for r in robots))
+            at = (slice(int(rows[0]), int(rows[-1]) + 1)
+                  if len(rows) and rows[-1] - rows[0] + 1 == len(rows) else rows)
+            group = self._cache[key] = (rows, at, robots, [r._controller for r in robots],
+                                        tuple(r.name for r in robots))
         return group
 
     def run(self, steps: int, due: np.ndarray, teleop: Any) -> dict[int, Any] | None:
@@ -131,29 +137,28 @@ class Batches:
             period, form = key
             if steps % period:
                 continue
-            rows, robots, controllers, names = self._group(key)
-            calls = swarm.running[rows]
+            rows, at, robots, controllers, names = self._group(key)
             if len(hand):
-                calls &= ~np.isin(rows, hand)
-            if not calls.all():
-                keep = np.flatnonzero(calls).tolist()
-                if not keep:
-                    continue
-                rows = rows[keep]
-                robots, controllers = [robots[k] for k in keep], [controllers[k] for k in keep]
-                names = tuple(names[k] for k in keep)
+                calls = ~np.isin(rows, hand)
+                if not calls.all():
+                    keep = np.flatnonzero(calls).tolist()
+                    rows = at = rows[keep]
+                    robots, controllers = [robots[k] for k in keep], [controllers[k] for k in keep]
+                    names = tuple(names[k] for k in keep)
+            if not len(rows):
+                continue
             commands = self._call(form, rows, robots, controllers, names)
             if commands is None:
                 continue   # it raised: these robots' steps are run one by one
-            due[rows] = False
+            due[at] = False
             if commands is _STALE:
                 continue   # a broken contract: the robots ended
-            same = np.fromiter(map(is_, commands, self.held[rows]), dtype=bool, count=len(commands))
-            same &= swarm.parked[rows]
+            same = np.fromiter(map(is_, commands, self.held[at]), dtype=bool, count=len(commands))
+            same &= swarm.parked[at]
             if self.events:   # a robot whose step emitted events has them recorded in its turn
                 same &= ~np.isin(rows, list(self.events))
-            changed = np.flatnonzero(~same).tolist()
-            if changed:
+            if not same.all():
+                changed = np.flatnonzero(~same).tolist()
                 pending.update(zip(rows[changed].tolist(), [commands[k] for k in changed]))
         return pending
 

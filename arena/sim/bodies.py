@@ -61,6 +61,9 @@ class BodyBatch:
         self._buf = pb.Buffer()
         self._vbuf = pb.Buffer()
         self._ids: np.ndarray | None = None
+        self._ids_raw: bytes | None = None
+        # the angles of the last drive_rows of every robot (bytes) and their cosines and sines
+        self._cos_sin: tuple[bytes, np.ndarray, np.ndarray] | None = None
         self._body_ids = np.array([r.body.id for r in self.robots], dtype=np.uintp)
         self._control_ids = np.array([r.control_body.id for r in self.robots], dtype=np.uintp)
         self._rows = np.full(n, -1, dtype=np.intp)
@@ -78,6 +81,7 @@ class BodyBatch:
     def _map(self, ids: np.ndarray) -> None:
         """Rows of the robots' bodies and control bodies in pymunk's order ``ids`` (-1: absent)."""
         self._ids = ids.copy()
+        self._ids_raw = self._ids.tobytes()
         row_of = {int(i): k for k, i in enumerate(ids.tolist())}
         self._rows[:] = [row_of.get(int(i), -1) for i in self._body_ids.tolist()]
         self._control_rows[:] = [row_of.get(int(i), -1) for i in self._control_ids.tolist()]
@@ -92,9 +96,9 @@ class BodyBatch:
         buf = self._buf
         buf.clear()
         pb.get_space_bodies(self.space, _POSE, buf)
-        ids = np.frombuffer(buf.int_buf(), dtype=np.uintp)
-        if self._ids is None or len(ids) != len(self._ids) or not np.array_equal(ids, self._ids):
-            self._map(ids)
+        raw = buf.int_buf()[:]   # the bodies' ids in pymunk's order, compared as bytes
+        if raw != self._ids_raw:
+            self._map(np.frombuffer(raw, dtype=np.uintp))
         return np.frombuffer(buf.float_buf(), dtype=np.float64).reshape(-1, self._pose_stride)
 
     def poses(self) -> tuple[list[tuple[float, float, float]], np.ndarray, np.ndarray, np.ndarray]:
@@ -140,10 +144,18 @@ class BodyBatch:
             return
         if isinstance(idx, slice):   # every robot: the rows as slices when they are evenly spaced
             rows, crows = self._rows_at, self._control_rows_at  # type: ignore[assignment]
-        th = records[rows, self._th_at].tolist()
-        n = len(th)
-        c = np.fromiter(map(math.cos, th), dtype=float, count=n)
-        s = np.fromiter(map(math.sin, th), dtype=float, count=n)
+        angles = records[rows, self._th_at]
+        key = angles.tobytes() if isinstance(idx, slice) else None
+        memo = self._cos_sin
+        if key is not None and memo is not None and memo[0] == key:   # no robot turned: the same values
+            c, s = memo[1], memo[2]
+        else:
+            th = angles.tolist()
+            n = len(th)
+            c = np.fromiter(map(math.cos, th), dtype=float, count=n)
+            s = np.fromiter(map(math.sin, th), dtype=float, count=n)
+            if key is not None:
+                self._cos_sin = (key, c, s)
         tw = twists[idx]
         vx, vy, omega = tw[:, 0], tw[:, 1], tw[:, 2]
         wx = c * vx - s * vy
