@@ -127,6 +127,8 @@ class Swarm:
             self.batches.sync(i, period)
         #: whether a running robot has a goal (else a step checks none)
         self.goals = bool((self.running & ~np.isnan(self.goal_x)).any())
+        #: the robots whose bodies the step drives (running, not ideal)
+        self.driven = self.running & ~self.ideal
 
     def _due(self, steps: int) -> np.ndarray | None:
         """The robots whose controller is due at ``steps`` (a mask), or None: none."""
@@ -194,17 +196,18 @@ class Swarm:
                     done.add(i)
                     self._update(robot, dt, updated, twists, to_park)
             lot.woken.clear()
-        parked[updated] = False
+        if updated:
+            parked[updated] = False
         lot.ticks += 1   # this step's update of every parked drive
         for i in to_park:
             robots[i].drive.park(lot, i, dt)
-        parked[to_park] = True
+        if to_park:
+            parked[to_park] = True
         if updated:
             self.twists[updated] = twists
         if self._dirty:
             self._sync()
-        driven = self.running & ~self.ideal
-        sim.bodies.drive_rows(driven, self.twists, dt)  # type: ignore[union-attr]
+        sim.bodies.drive_rows(self.driven, self.twists, dt)  # type: ignore[union-attr]
 
     def _update(self, robot: Any, dt: float, updated: list[int], twists: list, to_park: list[int]) -> None:
         drive = robot.drive
