@@ -387,3 +387,48 @@ def test_the_documented_example_runs_its_batched_form(capsys):
     assert sim.swarm is not None and batched_form(circle()) is not None
     # each parked drive was found holding its own controller's command (the batched call's skip)
     assert all(h is r.controller.command for h, r in zip(sim.swarm.batches.held, sim.robots))
+
+
+def test_a_step_many_that_is_no_classmethod_is_a_config_error_naming_the_controller():
+    class Plain(Constant):
+        def step_many(self, controllers, observations):
+            return []
+
+    doc = {"world": {"size": [4, 3]},
+           "robots": [{"pose": [1, 1.5, 0], "model": "nav_lidar", "controller": {"class": Plain}}]}
+    with pytest.raises(arena.ConfigError, match=r"robots\[0\]\.controller.*must be a classmethod"):
+        arena.load(doc)
+
+
+def test_a_batched_call_over_the_wall_limit_is_redone_one_robot_at_a_time():
+    import time
+
+    class Slow(Constant):
+        tries = stepped = 0
+
+        def step(self, obs):
+            type(self).stepped += 1
+            return self.command
+
+        @classmethod
+        def step_many(cls, controllers, observations):
+            cls.tries += 1
+            if cls.tries == 1:
+                time.sleep(0.5)        # the one call is bounded by the run's wall_limit
+            return [c.command for c in controllers]
+
+    doc = dict(held_swarm(BATCH_MIN, 13), max_time=0.1)
+    sims = []
+    for cls in (Slow, per_robot(Slow)):
+        sim = arena.load(doc, wall_limit=0.2)
+        for robot in sim.robots:
+            sim.attach_controller(robot, cls(0.1, 0.2))
+        while sim.running:
+            sim.step()
+        sims.append(sim)
+    batched, one_by_one = sims
+    assert Slow.tries == 5 and Slow.stepped == BATCH_MIN   # the first step redone robot by robot
+    assert batched.robots[0].status == "timeout"
+    assert [e for e in batched.events if e["type"] == "controller_error"] == []
+    assert [r.trajectory.tobytes() for r in batched.result().robots.values()] == \
+        [r.trajectory.tobytes() for r in one_by_one.result().robots.values()]

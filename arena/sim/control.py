@@ -16,6 +16,7 @@ from ..controller import (STATUSES, Controller, Done, FunctionController, Observ
 from ..errors import ControllerError
 from ..guard import fault_text, time_limit
 from ..robot import Robot
+from .batched import batched_form
 
 __all__ = ["Control"]
 
@@ -75,6 +76,7 @@ class Control:
             robot = self.robot_by_name[robot]
         if not isinstance(controller, Controller) or params:
             controller = load_controller(controller, params, base_dir=self.scenario.base_dir)
+        batched_form(controller)   # a step_many that breaks its form is refused now (ControllerError)
         controller.rng = rng if rng is not None else np.random.default_rng(self.seed)
         controller._event_sink = lambda kind, _r=robot, **data: self.emit(kind, robot=_r.name, **data)
         rate = rate if rate is not None else controller.rate
