@@ -9,8 +9,9 @@ one list and each is given to its robot in the robot's turn of the swarm's loop,
 :meth:`~arena.sim.control.Control._run_controller` would give it. What a step emits for its
 robot (``self.event``) is held and recorded in that robot's turn too, so the events keep the
 one-by-one order. A robot whose parked drive holds the command it is given again (the same
-object: a controller holding its command) costs one identity test in a list: its drive's
-check was made when it was parked (``held``), and its turn is skipped.
+object: a controller holding its command) costs one identity test in a list, and its turn
+is skipped: the drive's check (``holds``) was made the first time it was given that command
+parked and stays true while it stays parked (``held``, cleared when it leaves the lot).
 
 If ``step_many`` raises, its group's step is redone one robot at a time with ``step`` (which
 ends the robot whose ``step`` raises, with the one-by-one report); the batched call's own
@@ -31,7 +32,8 @@ from ..guard import time_limit
 
 __all__ = ["Batches", "batched_form"]
 
-#: a held command no step gives: the robot's drive is not known to hold anything
+#: a held command no step gives: the robot's drive is not known to hold anything (also what
+#: a call that broke the contract returns in place of its commands)
 _STALE = object()
 _FORMS: dict[type, Callable[..., Any] | None] = {}
 # CPython counts references; elsewhere every observation counts as kept (and is completed)

@@ -5,7 +5,9 @@ every robot does in arrays and calls Python for a robot only when it has somethi
 
 - before the physics, robots whose controller is due (at its rate), robots driven by hand
   (teleop) and robots whose drive moves by itself (steering, acceleration limits, noise,
-  ideal kinematics) are called one by one, in index order; a drive that holds its command on
+  ideal kinematics) are called one by one, in index order (a controller class with a
+  batched form, :mod:`arena.sim.batched`, is called once for all its robots due, and each
+  robot is given its command in its turn); a drive that holds its command on
   its steady path is *parked* (:mod:`arena.drives.parking`): not called, its steps counted
   on the swarm's lot and settled when it is read, its body twist kept in an array;
 - after the physics, the poses are read as arrays; path lengths and last poses are arrays
@@ -17,7 +19,8 @@ every robot does in arrays and calls Python for a robot only when it has somethi
 
 What the robots read (status, goal, controller, path length, last pose) is kept here through
 the :class:`~arena.robot.Robot`'s properties, which report each change (:meth:`Swarm.changed`).
-The results are the one-by-one path's to the last bit (``tests/test_vector_path.py``).
+The results are the one-by-one path's to the last bit (``tests/test_vector_path.py``,
+``tests/test_batched_controllers.py``).
 """
 
 from __future__ import annotations
