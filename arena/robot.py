@@ -114,6 +114,13 @@ class Robot:
         self.max_angular_accel = model.max_angular_accel
         # the world-frame velocity last commanded with a step, when the body took it (inf: unknown)
         self._last_wx, self._last_wy, self._last_w = math.inf, 0.0, 0.0
+        # The control body's angular velocity as last written (NaN: not yet). It is kinematic:
+        # pymunk never integrates its velocity, and the joints' impulses reach it multiplied
+        # by its zero inverse moment, which leaves any non-zero value as it is, bit for bit
+        # (a -0.0 may come back as +0.0: zero is always written). So a command turning at the
+        # rate already written is not written again, on the scalar path, where only this
+        # class writes it (a swarm's BodyBatch writes its robots' control bodies itself).
+        self._control_w = math.nan
         self.sensors: list[Sensor] = [
             SENSORS.get(sensor.type)(sensor.name, sensor.params, rng)
             for sensor, rng in zip(model.sensors, sensor_rngs)
@@ -184,7 +191,9 @@ class Robot:
         if body is not None:
             control = self._ccontrol
             _set_vel(control, (wx, wy))
-            _set_angvel(control, omega)
+            if omega != self._control_w or omega == 0.0 or self._swarm is not None:
+                _set_angvel(control, omega)
+                self._control_w = omega
         else:
             self.control_body.velocity = (wx, wy)
             self.control_body.angular_velocity = omega

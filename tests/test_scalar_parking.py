@@ -3,14 +3,15 @@
 With few robots (the scalar path) a drive that holds its command is *parked*
 (:mod:`arena.drives.parking`): not called, its steps counted on its robot's lot and
 settled when it is read; a controller or teleop giving the drive its last command again
-skips the drive's ``command``; trajectory rows are copied into their array in chunks.
+skips the drive's ``command``; a control body's turn rate is not written again when it is
+the rate last written; trajectory rows are copied into their array in chunks.
 Each is checked against the step without it:
 
 - random crowds of every drive (walls, a movable box, robot-robot contacts), with goals,
   controller rates, teleop, noise switched on and off, speed limits changed, controllers
   finishing, raising or taken away, and drives read and commanded between steps, run
   bit-identical with the shortcuts and without them (``parkable`` switched off, every
-  command a new object) (property test);
+  command a new object, every turn rate written) (property test);
 - a robot holding its command is in fact parked (the equality above is not vacuous);
 - a trajectory gathered in chunks holds, whenever it is read, what copying each row as it
   came would hold, through its decimations (property test).
@@ -19,6 +20,7 @@ Each is checked against the step without it:
 from __future__ import annotations
 
 import json
+import math
 
 import numpy as np
 import pytest
@@ -29,6 +31,7 @@ from arena.config.scenario import scenario_from_dict
 from arena.controller import Twist
 from arena.drives.base import Drive
 from arena.recording import Trajectory
+from arena.robot import Robot
 from arena.sim import Simulation
 from arena.sim.bodies import BATCH_MIN
 from test_vector_path import DRIVES, Wander, swarm
@@ -109,8 +112,10 @@ def run(doc: dict, seed: int, plain: bool = False) -> tuple[str, list[bytes]]:
 def test_the_scalar_shortcuts_change_no_result(n, seed, kinds):
     doc = swarm(n, seed, kinds)
     fast = run(doc, seed)
-    with pytest.MonkeyPatch.context() as mp:   # no drive parks, no command is given again
+    with pytest.MonkeyPatch.context() as mp:   # no drive parks, no command is given again,
         mp.setattr(Drive, "parkable", lambda self: False)
+        # and every control body's turn rate is written every step (none is known as written)
+        mp.setattr(Robot, "_control_w", property(lambda self: math.nan, lambda self, value: None), raising=False)
         plain = run(doc, seed, plain=True)
     assert fast[0] == plain[0]
     assert fast[1] == plain[1]
