@@ -24,7 +24,7 @@ import yaml
 from .sim import load_text
 from .report.tables import print_table
 
-__all__ = ["core_scenario", "bench_core", "profile_breakdown", "run_core", "BENCHMARKS"]
+__all__ = ["core_scenario", "bench_core", "bare_pymunk_seconds", "profile_breakdown", "run_core", "BENCHMARKS"]
 
 _MODEL = {
     "shape": {"type": "circle", "radius": 0.15},
@@ -75,15 +75,48 @@ def _time_steps(step: Callable[[], None], n: int) -> float:
     return time.perf_counter() - start
 
 
+def bare_pymunk_seconds(space: Any, dt: float, steps: int, substeps: int = 1, chunk: int = 100) -> float:
+    """Seconds that ``steps`` bare ``space.step`` calls take on ``space`` as it is now (each
+    step ``substeps`` calls of ``dt / substeps``): the baseline of arena's step.
+
+    Every ``chunk`` steps the bodies are put back where they were at the start (outside the
+    timing). Stepped bare, a robot's body keeps the last world velocity its control body was
+    given and goes straight on; run long enough it ends in a wall and the baseline times
+    contacts that arena's run, circling in free space, never had (twice the cost of a free
+    body). Put back, the bare steps time the same free motion.
+
+    >>> import pymunk
+    >>> space = pymunk.Space()
+    >>> body = pymunk.Body(1.0, 1.0); body.velocity = (1.0, 0.0)
+    >>> space.add(body, pymunk.Circle(body, 0.1))
+    >>> bare_pymunk_seconds(space, 0.01, 250, chunk=100) > 0, body.position.x   # put back at the end
+    (True, 0.0)
+    """
+    bodies = list(space.bodies)
+    start = [(b.position, b.angle, b.velocity, b.angular_velocity) for b in bodies]
+    h = dt / substeps
+    seconds, done = 0.0, 0
+    while done < steps:
+        k = min(chunk, steps - done)
+        t0 = time.perf_counter()
+        for _ in range(k * substeps):
+            space.step(h)
+        seconds += time.perf_counter() - t0
+        done += k
+        for body, (position, angle, velocity, angular_velocity) in zip(bodies, start):
+            body.position, body.angle = position, angle
+            body.velocity, body.angular_velocity = velocity, angular_velocity
+    return seconds
+
+
 def bench_core(n_robots: int, steps: int | None = None, warmup: int = 200) -> dict[str, float]:
     """Time ``steps`` simulation steps; returns steps/s, real-time factor and the pymunk ratio."""
     steps = steps or max(500, 20000 // n_robots)
     sim = _load(n_robots)
     _time_steps(sim.step, warmup)
     wall = _time_steps(sim.step, steps)
-    # baseline: stepping the very same pymunk space (robots keep their last velocities)
-    space, dt = sim.world.space, sim.dt
-    base = _time_steps(lambda: space.step(dt), steps)
+    # baseline: bare steps of the very same pymunk space, the bodies' motion put back every 100 steps
+    base = bare_pymunk_seconds(sim.world.space, sim.dt, steps, sim.substeps)
     sps = steps / wall
     return {"robots": n_robots, "steps": steps, "steps_per_s": sps, "real_time_factor": sps * sim.dt,
             "robot_steps_per_s": sps * n_robots, "pymunk_steps_per_s": steps / base, "vs_pymunk": base / wall}

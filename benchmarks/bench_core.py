@@ -3,7 +3,8 @@
 One differential-drive robot with a pose sensor and a trivial (constant-twist) controller in
 a 20 m x 20 m world with 50 obstacles, dt = 0.01 s; then 10 and 100 robots. Targets:
 >= 20,000 steps/s with one robot and >= 1,000 steps/s with 100 robots on one core.
-The baseline, in the same process, is bare ``pymunk`` stepping of the same space.
+The baseline, in the same process, is bare ``pymunk`` stepping of the same space, its bodies
+put back every 100 steps (``arena.bench.bare_pymunk_seconds``).
 
 Usage: ``python benchmarks/bench_core.py [--robots 1,10,100] [--no-profile] [--quick]``
 """

@@ -5,7 +5,9 @@ Prints, all measured in this run on this machine (nothing is asserted):
 1. **robots**: N = 1, 10, 100, 300, 1000 differential robots circling in a 100 x 100 m world
    with 200 boxes, without sensors and with a 360-beam 10 m lidar at 10 Hz each, dt 0.01:
    steps/s, real-time factor, µs per robot-step, and the ratio to bare pymunk ``space.step``
-   of the same bodies in the same process (``vs pymunk``: 1.0 would be physics alone);
+   of the same bodies in the same process (``vs pymunk``: 1.0 would be physics alone; the
+   bare steps start from where arena left the bodies and are put back every 100 steps, so
+   they time the same free motion: ``arena.bench.bare_pymunk_seconds``);
 2. **obstacles**: 10 ... 10,000 static rects or circles in the same world: load time,
    the ray caster's preprocessing and rays/s of 360-beam 10 m scans;
 3. **bitmap**: a 100 x 100 m bitmap map of 200² ... 4000² pixels: load time,
@@ -54,6 +56,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
 import arena  # noqa: E402
+from arena.bench import bare_pymunk_seconds  # noqa: E402
 from arena.report import print_table  # noqa: E402
 from arena.sensors.raycast import RayCaster, raycaster  # noqa: E402
 from arena.sim.bodies import BATCH_MIN  # noqa: E402
@@ -103,14 +106,8 @@ def swarm_scenario(n: int, lidar: bool, n_boxes: int = 200, seed: int = 0,
             "world": {"size": [SIZE, SIZE], "obstacles": boxes}, "robots": robots}
 
 
-def _timed(fn: Callable[[], None], chunk: int, min_time: float, max_steps: int) -> tuple[int, float]:
-    """Call ``fn`` in chunks of ``chunk`` until ``min_time`` has passed; (calls, seconds)."""
-    n, _, wall = _timed_cpu(fn, chunk, min_time, max_steps)
-    return n, wall
-
-
 def _timed_cpu(fn: Callable[[], None], chunk: int, min_time: float, max_steps: int) -> tuple[int, float, float]:
-    """:func:`_timed` with the CPU time too: (calls, CPU seconds, wall seconds)."""
+    """Call ``fn`` in chunks of ``chunk`` until ``min_time`` has passed: (calls, CPU seconds, wall seconds)."""
     n, t0, c0 = 0, time.perf_counter(), time.process_time()
     while True:
         for _ in range(chunk):
@@ -130,13 +127,8 @@ def bench_swarm(n: int, lidar: bool, min_time: float, controller_rate: float | N
     for _ in range(20):   # warm-up: two lidar rounds (numba's compiled code is cached on disk)
         sim.step()
     steps, cpu, wall = _timed_cpu(sim.step, 10, min_time, 100_000)
-    space, sub = sim.world.space, sim.substeps
-    h = sim.dt / sub
-
-    def bare() -> None:
-        for _ in range(sub):
-            space.step(h)
-    base_steps, base = _timed(bare, 10, min(min_time, 2.0), steps)
+    base_steps = steps   # the same steps bare, the bodies' free motion put back every 100 steps
+    base = bare_pymunk_seconds(sim.world.space, sim.dt, base_steps, sim.substeps)
     sps = steps / wall
     # "batched": the swarm step calls Constant.step_many once (from BATCH_MIN robots); else a step per robot
     call = "per robot" if per_robot or sim.swarm is None else "batched"
