@@ -145,6 +145,8 @@ def run(doc: dict[str, Any], seed: int, batched: bool) -> tuple[str, list[bytes]
             robot.drive.command(Twist(-0.1, 0.3))       # a parked drive leaves the lot between steps
         elif u < 0.25:
             robot.drive.set_noise(0.2 if robot.drive.noise_sigma == 0.0 else 0.0)
+        elif u < 0.27:
+            robot.drive.max_wheel_speed = float(rng.uniform(1.0, 30.0))   # a parked drive's limit changed
     result = sim.result()
     text = json.dumps([result.to_dict(wall_time=False), seen], sort_keys=True, default=repr)
     raw = [r.trajectory.tobytes() for r in result.robots.values()]
@@ -364,6 +366,7 @@ def test_a_held_drive_changed_between_steps_is_called_once_and_given_its_command
             if k in (5, 9):
                 sim.robots[4].drive.command(Twist(-0.2, 0.0))     # the parked drive leaves the lot
                 sim.robots[7].drive.set_noise(0.0)
+                sim.robots[8].drive.max_wheel_speed = 0.3 + k / 100   # its held command is cut again
             sim.step()
     (batched, held), (one_by_one, _) = sims
     assert batched.swarm.parked.all()

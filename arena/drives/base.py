@@ -138,6 +138,17 @@ class Drive(Parking):
         #: the drive has no state of its own (:meth:`state_key` is the base's ``()``)
         self._stateless = type(self).state_key is Drive.state_key
 
+    @property
+    def max_wheel_speed(self) -> float:
+        """[rad/s] The wheel speed limit; set between steps, it acts from the next command (unparked)."""
+        return self._max_wheel_speed
+
+    @max_wheel_speed.setter
+    def max_wheel_speed(self, value: float) -> None:
+        if self._park is not None:
+            self._unpark()
+        self._max_wheel_speed = float(value)
+
     def _set_steady(self) -> None:
         self._steady = (type(self).advance is Drive.advance and not math.isfinite(self.max_wheel_accel)
                         and not self._noisy)
@@ -280,7 +291,7 @@ class Drive(Parking):
             # the very command again, to a drive without state: the targets, feasibility,
             # limits hit and held Twist it gave last time are in place (stop() clears the memo)
             memo = self._commanded
-            if memo is not None and memo[1] == self.max_wheel_speed:
+            if memo is not None and memo[1] == self._max_wheel_speed:
                 self._fresh = True
                 return
         # The state is looked at only for a command that repeats the last one (a controller
@@ -289,7 +300,7 @@ class Drive(Parking):
         self._last_command = command
         memo = self._commanded
         state = self.state_key() if repeat else None
-        if repeat and memo is not None and same_state(state, memo[0]) and memo[1] == self.max_wheel_speed:
+        if repeat and memo is not None and same_state(state, memo[0]) and memo[1] == self._max_wheel_speed:
             self._target, self.twist_feasible, self._target_clips = memo[2], memo[3], memo[4]
         else:
             if self._clips:
@@ -298,7 +309,7 @@ class Drive(Parking):
             self._target_clips = tuple(self._clips)
             # only a fixed point is remembered: given in that state, the command changed nothing
             after = self.state_key() if repeat else None
-            self._commanded = ((after, self.max_wheel_speed, self._target, self.twist_feasible,
+            self._commanded = ((after, self._max_wheel_speed, self._target, self.twist_feasible,
                                 self._target_clips)
                                if repeat and same_state(after, state) else None)
         self._held = command if self.retarget_twist and isinstance(command, Twist) else None

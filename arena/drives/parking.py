@@ -74,7 +74,7 @@ class Parking:
         holds its command stays parked."""
         memo = self._commanded  # type: ignore[attr-defined]
         return (command is self._last_command and self._stateless  # type: ignore[attr-defined]
-                and memo is not None and memo[1] == self.max_wheel_speed)  # type: ignore[attr-defined]
+                and memo is not None and memo[1] == self._max_wheel_speed)  # type: ignore[attr-defined]
 
     def park(self, lot: ParkingLot, index: int, dt: float) -> None:
         """Stop expecting :meth:`update` calls: from now each ``lot.ticks`` step counts as one
