@@ -127,11 +127,11 @@ def bench_core(n_robots: int, steps: int | None = None, warmup: int = 200) -> di
 _CATEGORIES: dict[str, tuple[tuple[str, str], ...]] = {
     # (file suffix, function name) whose *cumulative* time is charged to the category
     "physics": (("pymunk/space.py", "step"),),
-    "drives": (("drives/base.py", "update"), ("drives/base.py", "command"), ("robot.py", "apply_twist"),
-               ("sim/bodies.py", "drive")),
-    "controllers": (("sim/control.py", "observation"), ("basic_motion.py", "step")),
+    "drives": (("drives/base.py", "update"), ("robot.py", "drive_body"),
+               ("sim/bodies.py", "drive_rows")),
+    "controllers": (("sim/control.py", "_run_controller"), ("sim/batched.py", "run"), ("sim/batched.py", "apply")),
     "sensors": (("sensors/pose.py", "sample"), ("sensors/base.py", "after_physics")),
-    "recording": (("sim/results.py", "_record"),),
+    "recording": (("sim/results.py", "_record"), ("sim/swarm.py", "record")),
 }
 
 

@@ -408,8 +408,9 @@ def run_physics(counts: tuple[int, ...]) -> list[dict[str, Any]]:
 PROFILE_CATEGORIES = {
     # category: (file suffix, function) pairs whose *cumulative* time is charged to it
     "physics (pymunk)": (("pymunk/space.py", "step"),),
-    "controllers (obs + step + command)": (("sim/control.py", "_run_controller"),),
-    "drives (update + twist)": (("drives/base.py", "update"), ("robot.py", "apply_twist"),
+    "controllers (obs + step + command)": (("sim/control.py", "_run_controller"), ("sim/batched.py", "run"),
+                                           ("sim/batched.py", "apply")),
+    "drives (update + twist)": (("drives/base.py", "update"), ("robot.py", "drive_body"),
                                 ("sim/bodies.py", "drive_rows")),
     "poses read (once per step)": (("robot.py", "read_pose"), ("sim/bodies.py", "pose_arrays")),
     "sensing (every sensor due)": (("sim/swarm.py", "_sense"),),

@@ -118,16 +118,6 @@ class BodyBatch:
         # a column each, copied (the buffer is read again next time)
         return records[rows, self._x_at].copy(), records[rows, self._x_at + 1].copy(), records[rows, self._th_at].copy()
 
-    def drive(self, indices: list[int], twists: list[tuple[float, float, float]], dt: float) -> None:
-        """:meth:`Robot.apply_twist` ``(*twists[k], dt)`` for the robots ``indices`` (none of
-        them ideal), all at once."""
-        mask = np.zeros(len(self.robots), dtype=bool)
-        mask[indices] = True
-        rows = np.zeros((len(self.robots), 3))
-        if indices:
-            rows[indices] = twists
-        self.drive_rows(mask, rows, dt)
-
     def drive_rows(self, mask: np.ndarray, twists: np.ndarray, dt: float) -> None:
         """:meth:`Robot.apply_twist` ``(*twists[i], dt)`` for each robot ``i`` of ``mask``
         (none of them ideal), all at once."""
@@ -189,7 +179,7 @@ class BodyBatch:
         robot = self.robots[i]
         robot._last_wx, robot._last_wy, robot._last_w = (float(self.last_wx[i]), float(self.last_wy[i]),
                                                          float(self.last_w[i]))
-        robot.apply_twist(*twist, dt)
+        robot.drive_body(twist, dt)
         self.last_wx[i], self.last_wy[i], self.last_w[i] = robot._last_wx, robot._last_wy, robot._last_w
 
 

@@ -216,7 +216,7 @@ class Swarm:
         drive = robot.drive
         twist = drive.update(dt)
         if robot.ideal:   # an ideal body takes its twist itself, in free space
-            robot.apply_twist(*twist, dt)
+            robot.drive_body(twist, dt)
             return
         updated.append(robot.index)
         twists.append(twist)
