@@ -9,12 +9,17 @@ many robots given to one batched controller call (:meth:`arena.Controller.step_m
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Sequence
 from typing import Any, Callable, Iterator, overload
 
 import numpy as np
 
 __all__ = ["Observation", "Observations"]
+
+#: references to an object (CPython counts them); elsewhere nothing can tell, so every
+#: observation counts as kept by its controller and is completed after the call
+refcount: Callable[[object], int] = getattr(sys, "getrefcount", lambda obj: 1 << 30)
 
 
 class Observation:

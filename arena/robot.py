@@ -21,6 +21,7 @@ import pymunk
 
 from .config.robot import RobotSpec, SensorSpec
 from .controller import Controller
+from .observations import Observation
 from .drives import DRIVES, Drive
 from .sensors import SENSORS, Sensor
 from .shapes import Shape
@@ -165,6 +166,17 @@ class Robot:
             else:
                 poses.append(robot.read_pose())
         return poses
+
+    def observe(self, t: float) -> Observation:
+        """A lazy :class:`~arena.Observation` of this robot at ``t`` for its controller's call:
+        the robot's spare (one no controller kept, left in ``_spare_obs`` after its call)
+        made anew, else a new one; either is the same to the controller."""
+        obs = self._spare_obs
+        if obs is None:
+            return Observation.lazy(t, self._goal, self.name, self.sensors, self.drive)
+        self._spare_obs = None
+        obs.t, obs.goal, obs._readings, obs._drive, obs._sensors = t, self._goal, None, None, self.sensors
+        return obs
 
     @property
     def running(self) -> bool:

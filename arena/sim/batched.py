@@ -20,13 +20,13 @@ side effects (a controller's state it changed before raising) are not undone.
 
 from __future__ import annotations
 
-import sys
 from operator import is_
 from typing import Any, Callable
 
 import numpy as np
 
-from ..controller import Controller, Observation, Observations
+from ..controller import Controller, Observations
+from ..observations import refcount
 from ..errors import ControllerError
 from ..guard import time_limit
 
@@ -36,8 +36,6 @@ __all__ = ["Batches", "batched_form"]
 #: a call that broke the contract returns in place of its commands)
 _STALE = object()
 _FORMS: dict[type, Callable[..., Any] | None] = {}
-# CPython counts references; elsewhere every observation counts as kept (and is completed)
-_refcount = getattr(sys, "getrefcount", lambda obj: 1 << 30)
 
 
 def batched_form(controller: Any) -> Callable[..., Any] | None:
@@ -169,7 +167,7 @@ class Batches:
         """The group's commands, or None: ``step_many`` raised (or _STALE: it broke its contract)."""
         sim, swarm = self.sim, self.swarm
         t = sim.t
-        view = Observations(t, names, lambda k: _observe(robots[k], t),
+        view = Observations(t, names, lambda k: robots[k].observe(t),
                             lambda: np.column_stack((swarm.goal_x[rows], swarm.goal_y[rows])))
         events: list[tuple[Any, str, dict]] = []
         sim.emit = lambda kind, robot=None, **data: events.append((robot, kind, data))
@@ -182,13 +180,13 @@ class Batches:
                         commands = form(controllers, view)
             finally:
                 del sim.emit
-                if _refcount(view) > 2:   # kept by the controller: every item keeps this step's values
+                if refcount(view) > 2:   # kept by the controller: every item keeps this step's values
                     view.freeze()
                 else:
                     made = view._made
                     for k in made:
                         obs = made[k]
-                        if _refcount(obs) > 3:   # the dict's, this loop's and getrefcount's own
+                        if refcount(obs) > 3:   # the dict's, this loop's and getrefcount's own
                             obs.freeze()
                         else:
                             robots[k]._spare_obs = obs
@@ -236,12 +234,3 @@ class Batches:
         except BaseException as exc:  # noqa: BLE001 - as in _run_controller
             sim._controller_fault(robot, exc, "step")
 
-
-def _observe(robot: Any, t: float) -> Observation:
-    """The robot's lazy observation at ``t`` (its spare one reused), as ``_run_controller`` makes it."""
-    obs = robot._spare_obs
-    if obs is None:
-        return Observation.lazy(t, robot._goal, robot.name, robot.sensors, robot.drive)
-    robot._spare_obs = None
-    obs.t, obs.goal, obs._readings, obs._drive, obs._sensors = t, robot._goal, None, None, robot.sensors
-    return obs

@@ -3,7 +3,6 @@ observation, their commands given to the drives, and their faults ending their r
 
 from __future__ import annotations
 
-import sys
 import time
 from typing import Any
 
@@ -15,13 +14,12 @@ from ..controller import (STATUSES, Controller, Done, FunctionController, Observ
                           load_controller)
 from ..errors import ControllerError
 from ..guard import fault_text, time_limit
+from ..observations import refcount
 from ..robot import Robot
 from .batched import batched_form
 
 __all__ = ["Control"]
 
-# CPython counts references; elsewhere every observation counts as kept (and is completed)
-_refcount = getattr(sys, "getrefcount", lambda obj: 3)
 
 
 class Control:
@@ -113,12 +111,7 @@ class Control:
         # One that outlives the call (kept by the controller: more references than this
         # frame's and getrefcount's own) is completed before the command changes the drive.
         # One nobody kept is the robot's spare, made the next observation (the same as a new one).
-        obs = robot._spare_obs
-        if obs is None:
-            obs = Observation.lazy(self.t, robot._goal, robot.name, robot.sensors, robot.drive)
-        else:
-            robot._spare_obs = None
-            obs.t, obs.goal, obs._readings, obs._drive, obs._sensors = self.t, robot._goal, None, None, robot.sensors
+        obs = robot.observe(self.t)
         try:
             try:
                 if self.wall_limit is None:
@@ -127,7 +120,7 @@ class Control:
                     with time_limit(self._call_limit(), self.wall_limit):
                         command = robot._controller.step(obs)  # type: ignore[union-attr]
             finally:
-                if _refcount(obs) > 2:
+                if refcount(obs) > 2:   # this frame's and refcount's own: more is the controller's
                     obs.freeze()
                 else:
                     robot._spare_obs = obs
