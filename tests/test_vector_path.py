@@ -163,7 +163,8 @@ def test_a_robot_out_of_the_physics_is_read_from_its_body():
     sim = Simulation(scenario_from_dict(swarm(4, 3, ["differential"])), batch=True)
     robot = sim.robots[2]
     sim.world.space.remove(*robot.body.constraints, robot.shape, robot.body, robot.control_body)
-    poses, *_ = sim.bodies.poses()
+    x, y, th = sim.bodies.pose_arrays()
+    poses = list(zip(x.tolist(), y.tolist(), th.tolist()))
     assert poses == [r.read_pose() for r in sim.robots]
 
 
@@ -289,7 +290,8 @@ def test_a_batch_reads_what_the_bodies_hold(n):
         sim.attach_controller(robot, lambda obs: Twist(0.3, 0.5))
     for _ in range(15):
         sim.step()
-        poses, x, y, th = sim.bodies.poses()
+        x, y, th = sim.bodies.pose_arrays()
+        poses = list(zip(x.tolist(), y.tolist(), th.tolist()))
         assert poses == [r.read_pose() for r in sim.robots]
         assert x.tolist() == [p[0] for p in poses] and th.tolist() == [p[2] for p in poses]
         assert sim.frame.poses == poses

@@ -101,12 +101,6 @@ class BodyBatch:
             self._map(np.frombuffer(raw, dtype=np.uintp))
         return np.frombuffer(buf.float_buf(), dtype=np.float64).reshape(-1, self._pose_stride)
 
-    def poses(self) -> tuple[list[tuple[float, float, float]], np.ndarray, np.ndarray, np.ndarray]:
-        """Every robot's pose ``(x, y, theta)`` now, as :meth:`Robot.read_pose` gives it, and
-        the same values as arrays ``x, y, theta``."""
-        x, y, th = self.pose_arrays()
-        return list(zip(x.tolist(), y.tolist(), th.tolist())), x, y, th
-
     def pose_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Every robot's pose now as new arrays ``x, y, theta`` (:meth:`Robot.read_pose`'s values)."""
         records = self._read()
